@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.22)
+project(limbmatch VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LIMBMATCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LIMBMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Ipopt 3.11 ships no CMake config; its headers need HAVE_CSTDDEF.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+# Warnings for project code only (dependencies are included as SYSTEM).
+set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)
+
+add_library(limbmatch_core STATIC
+  src/limb.cpp
+  src/coefficients.cpp
+  src/dynamics.cpp
+  src/modes.cpp
+  src/json_input.cpp
+  src/limb_json.cpp
+)
+target_include_directories(limbmatch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(limbmatch_core PRIVATE ${LIMBMATCH_WARNINGS})
+target_compile_definitions(limbmatch_core PUBLIC LIMBMATCH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(limbmatch_core PUBLIC
+  Eigen3::Eigen NLopt::nlopt TBB::tbb nlohmann_json::nlohmann_json Boost::headers
+  PkgConfig::IPOPT)
+
+add_executable(limbmatch
+  src/cli/main.cpp
+  src/cli/coeffs.cpp
+)
+target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
+target_link_libraries(limbmatch PRIVATE limbmatch_core CLI11::CLI11)
+
+if(LIMBMATCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LIMBMATCH_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

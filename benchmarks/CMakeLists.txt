@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+
+function(limbmatch_benchmark name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_compile_options(${name} PRIVATE ${LIMBMATCH_WARNINGS})
+  target_link_libraries(${name} PRIVATE limbmatch_core benchmark::benchmark_main)
+endfunction()
+
+limbmatch_benchmark(dynamics_bench)

@@ -1,0 +1,67 @@
+// `limbmatch coeffs FILE` and `limbmatch modes FILE`: a limb's coefficients
+// and its small-oscillation normal modes.
+#include <iostream>
+
+#include "commands.hpp"
+#include "limbmatch/coefficients.hpp"
+#include "limbmatch/limb_json.hpp"
+#include "limbmatch/modes.hpp"
+
+namespace limbmatch::cli {
+
+namespace {
+
+Json coefficients_json(const Coefficients& c) {
+  const auto v = to_array(c);
+  Json j = Json::object();
+  for (std::size_t i = 0; i < kCoefficientCount; ++i) j[std::string(kCoefficientNames[i])] = v[i];
+  return j;
+}
+
+Json mode_json(const NormalMode& m) {
+  return {{"omega", m.omega},
+          {"period", m.period},
+          {"shape", {{"thigh", m.shape[0]}, {"shank", m.shape[1]}}}};
+}
+
+}  // namespace
+
+void add_coeffs(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "coeffs", "Print a limb's coefficients a b d e f h k s (SI units) as JSON");
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "limb file, or a design job (its reference limb)")->required();
+  cmd->callback([&action, file] {
+    action = [file] {
+      const Limb limb = load_limb_file(*file);
+      std::cout << coefficients_json(coefficients(limb)).dump(2) << '\n';
+      return 0;
+    };
+  });
+}
+
+void add_modes(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "modes", "Print the small-oscillation normal modes of a limb (knee free) as JSON");
+  auto file = std::make_shared<std::string>();
+  auto gravity = std::make_shared<double>(9.81);
+  cmd->add_option("FILE", *file, "limb file, or a design job (its reference limb)")->required();
+  cmd->add_option("--gravity", *gravity, "gravitational acceleration [m/s^2]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->callback([&action, file, gravity] {
+    action = [file, gravity] {
+      const Limb limb = load_limb_file(*file);
+      const Coefficients c = coefficients(limb);
+      Json out;
+      out["gravity"] = *gravity;
+      out["modes"] = Json::array();
+      for (const auto& m : normal_modes(c, *gravity)) out["modes"].push_back(mode_json(m));
+      out["locked"] = mode_json(locked_mode(c, *gravity));
+      std::cout << out.dump(2) << '\n';
+      return 0;
+    };
+  });
+}
+
+}  // namespace limbmatch::cli

@@ -1,0 +1,28 @@
+// limbmatch: design search for biomechanically equivalent prosthetic limbs.
+#include <iostream>
+
+#include "commands.hpp"
+#include "limbmatch/json_input.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"limbmatch: find prosthesis designs that swing like a healthy limb"};
+  app.require_subcommand(1);
+  limbmatch::cli::Action action;
+  limbmatch::cli::add_coeffs(app, action);
+  limbmatch::cli::add_modes(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return action ? action() : 2;
+  } catch (const limbmatch::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "limbmatch: " << e.what() << '\n';
+    return 1;
+  }
+}

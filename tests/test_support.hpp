@@ -1,0 +1,103 @@
+// Shared fixtures of the test suite: the papers' limbs, random states, and a
+// runner for the command-line program.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "limbmatch/limb.hpp"
+
+namespace limbmatch::test {
+
+// Rasouli & Reed 2021, Table 1.
+inline Limb sys_h() {
+  Limb limb;
+  limb.thigh = {0.6, {{4.0, 0.2}, {3.5, 0.4}}, {}};
+  limb.shank = {0.5, {{2.0, 0.1}, {1.5, 0.3}}, {}};
+  return limb;
+}
+
+// Dantchev et al. 2025, Table 1 (inertia about the proximal joint).
+inline Limb dantchev_table1() {
+  Limb limb;
+  limb.thigh = {0.51, {}, {segment_from_proximal_inertia(11.0, 0.211, 0.632142)}};
+  limb.shank = {0.372, {}, {segment_from_proximal_inertia(3.3, 0.166, 0.11243)}};
+  return limb;
+}
+
+inline std::string source_path(const std::string& relative) {
+  return std::string(LIMBMATCH_SOURCE_DIR) + "/" + relative;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `limbmatch ARGS` through the shell, capturing stdout and stderr.
+inline CommandResult run_cli(const std::string& args) {
+  static int counter = 0;
+  const std::string base = ::testing::TempDir() + "limbmatch_cli_" +
+                           std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string cmd = std::string(LIMBMATCH_CLI) + " " + args + " >" + base + ".out 2>" +
+                          base + ".err </dev/null";
+  const int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(base + ".out");
+  r.err = read_file(base + ".err");
+  std::remove((base + ".out").c_str());
+  std::remove((base + ".err").c_str());
+  return r;
+}
+
+// Writes `text` to a fresh temporary file and returns its path.
+inline std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+}  // namespace limbmatch::test
+
+#include "limbmatch/coefficients.hpp"
+
+namespace limbmatch::test {
+
+// Two point masses at r1 < r2 with first moment S and second moment J:
+// m1 r1 + m2 r2 = S, m1 r1^2 + m2 r2^2 = J.
+inline std::vector<PointMass> two_masses(double S, double J, double r1, double r2) {
+  const double m2 = (J - S * r1) / (r2 * (r2 - r1));
+  const double m1 = (S - m2 * r2) / r1;
+  return {{m1, r1}, {m2, r2}};
+}
+
+// A two-masses-per-link limb with the kinematic coefficients (a, b, d, e, f, h)
+// of `target` and link lengths l1, l2, its masses at the given positions.
+// (Masses may come out negative for unlucky positions: check before use.)
+inline Limb kinematic_twin(const Coefficients& target, double l1, double l2, double t1,
+                           double t2, double s1, double s2) {
+  Limb limb;
+  limb.shank = {l2, two_masses(target.d, target.a, s1, s2), {}};
+  const double M2 = limb.shank.masses[0].mass + limb.shank.masses[1].mass;
+  limb.thigh = {l1, two_masses(target.e - M2 * l1, target.f - M2 * l1 * l1, t1, t2), {}};
+  return limb;
+}
+
+}  // namespace limbmatch::test
