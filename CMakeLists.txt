@@ -33,6 +33,10 @@ add_library(limbmatch_core STATIC
   src/json_input.cpp
   src/limb_json.cpp
 )
+# Each layer lists its own sources (and adds them to limbmatch_core).
+include(cmake/simulation.cmake)
+include(cmake/search.cmake)
+include(cmake/jobs.cmake)
 target_include_directories(limbmatch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(limbmatch_core PRIVATE ${LIMBMATCH_WARNINGS})
 target_compile_definitions(limbmatch_core PUBLIC LIMBMATCH_VERSION="${PROJECT_VERSION}")
@@ -43,6 +47,9 @@ target_link_libraries(limbmatch_core PUBLIC
 add_executable(limbmatch
   src/cli/main.cpp
   src/cli/coeffs.cpp
+  src/cli/simulate.cpp
+  src/cli/search.cpp
+  src/cli/run.cpp
 )
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 target_link_libraries(limbmatch PRIVATE limbmatch_core CLI11::CLI11)

@@ -7,3 +7,6 @@ function(limbmatch_benchmark name)
 endfunction()
 
 limbmatch_benchmark(dynamics_bench)
+include(${CMAKE_CURRENT_LIST_DIR}/simulation.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/search.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/jobs.cmake)

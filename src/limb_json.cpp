@@ -122,12 +122,16 @@ Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag) {
   return limb;
 }
 
+Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag) {
+  return parse_limb(j, path, diag);
+}
+
 Limb load_limb_file(const std::string& filename) {
   const Json doc = load_json_file(filename);
   Diagnostics diag;
   Limb limb;
   if (doc.is_object() && doc.contains("reference") && !doc.contains("thigh"))
-    limb = parse_limb(doc["reference"], "reference", diag);
+    limb = parse_reference(doc["reference"], "reference", diag);
   else
     limb = parse_limb(doc, "", diag);
   diag.throw_if_any(filename);

@@ -19,6 +19,10 @@ namespace limbmatch {
 Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag);
 Link parse_link(const Json& j, const std::string& path, Diagnostics& diag);
 
+// A design job's `reference`: a limb object as above (anthropometric presets
+// are read here too, see anthropometry.hpp).
+Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag);
+
 // Reads a whole limb file, or the `reference` limb of a design job file.
 // Throws InputError naming the file and every problem found.
 Limb load_limb_file(const std::string& filename);

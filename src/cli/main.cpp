@@ -10,6 +10,9 @@ int main(int argc, char** argv) {
   limbmatch::cli::Action action;
   limbmatch::cli::add_coeffs(app, action);
   limbmatch::cli::add_modes(app, action);
+  limbmatch::cli::add_simulate(app, action);
+  limbmatch::cli::add_search(app, action);
+  limbmatch::cli::add_run(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,1 @@
+# Benchmarks of the search layer (limbmatch_benchmark(NAME) builds benchmarks/NAME.cpp).

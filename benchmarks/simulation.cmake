@@ -1,0 +1,1 @@
+# Benchmarks of the simulation layer (limbmatch_benchmark(NAME) builds benchmarks/NAME.cpp).

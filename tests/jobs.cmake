@@ -1,0 +1,1 @@
+# Tests of the jobs layer (limbmatch_test(NAME) builds tests/NAME.cpp).
