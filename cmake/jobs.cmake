@@ -1,3 +1,5 @@
-# Sources of the jobs layer, compiled into limbmatch_core.
+# Sources of the jobs layer (anthropometric presets, design jobs, verification,
+# results), compiled into limbmatch_core.
 target_sources(limbmatch_core PRIVATE
+  src/anthropometry.cpp
 )

@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libtbb-dev
   nlohmann-json3-dev libboost-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-numpy python3-scipy python3-matplotlib
+  python3-numpy python3-scipy python3-matplotlib python3-jsonschema
 )
 
 missing=()

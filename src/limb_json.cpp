@@ -1,5 +1,7 @@
 #include "limbmatch/limb_json.hpp"
 
+#include "limbmatch/anthropometry.hpp"
+
 namespace limbmatch {
 
 namespace {
@@ -122,7 +124,57 @@ Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag) {
   return limb;
 }
 
+namespace {
+
+Limb parse_anthropometry(const Json& j, const std::string& path, Diagnostics& diag) {
+  ObjectReader r(j, path, diag);
+  std::vector<std::string> names;
+  for (const auto& t : anthropometric_tables()) names.push_back(t.name);
+  AnthropometrySpec spec;
+  spec.table = r.choice("table", names, "winter2009");
+  const AnthropometricTable& table = *find_anthropometric_table(spec.table);
+  spec.body_mass = r.number("body_mass");
+  r.require("body_mass", spec.body_mass > 0.0 && spec.body_mass < 500.0,
+            "must be a body mass in (0, 500) kg; got " + format_number(spec.body_mass));
+  const auto height = r.optional_number("height");
+  const auto thigh = r.optional_number("thigh_length");
+  const auto shank = r.optional_number("shank_length");
+  spec.foot = r.boolean("foot", true);
+  if (height) r.require("height", *height > 0.0 && *height < 3.0,
+                        "must be a body height in (0, 3) m; got " + format_number(*height));
+  // Segment lengths: given, else from the height by the table's proportions,
+  // else the table's mean lengths.
+  auto length = [&](const std::optional<double>& given, double per_height, double mean,
+                    const char* key) {
+    if (given) {
+      r.require(key, *given > 0.0 && *given < 1.5,
+                "must be a segment length in (0, 1.5) m; got " + format_number(*given));
+      return *given;
+    }
+    if (height && per_height > 0.0) return per_height * *height;
+    if (mean > 0.0) return mean;
+    diag.add(r.path(key), "missing: table " + table.name +
+                              " gives no segment proportions; give the length or the height");
+    return 1.0;
+  };
+  spec.thigh_length = length(thigh, table.thigh_per_height, table.mean_thigh_length, "thigh_length");
+  spec.shank_length = length(shank, table.shank_per_height, table.mean_shank_length, "shank_length");
+  r.finish();
+  return anthropometric_limb(table, spec);
+}
+
+}  // namespace
+
 Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag) {
+  if (j.is_object() && j.contains("anthropometry")) {
+    ObjectReader r(j, path, diag);
+    r.string("description", "");
+    Limb limb;
+    if (const Json* a = r.member("anthropometry", true))
+      limb = parse_anthropometry(*a, r.path("anthropometry"), diag);
+    r.finish();
+    return limb;
+  }
   return parse_limb(j, path, diag);
 }
 

@@ -1,1 +1,2 @@
 # Tests of the jobs layer (limbmatch_test(NAME) builds tests/NAME.cpp).
+limbmatch_test(anthropometry_test)
