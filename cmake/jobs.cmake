@@ -2,4 +2,5 @@
 # results), compiled into limbmatch_core.
 target_sources(limbmatch_core PRIVATE
   src/anthropometry.cpp
+  src/output_files.cpp
 )

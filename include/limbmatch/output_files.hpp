@@ -1,0 +1,23 @@
+// Writing results safely: every file appears whole or not at all, and a run
+// interrupted by Ctrl-C (SIGINT) or SIGTERM stops at the next check and
+// leaves no half-written file behind.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+namespace limbmatch {
+
+// Writes `content` to `path` through a temporary file in the same directory
+// and an atomic rename. Throws std::runtime_error naming the file on failure
+// (the temporary is removed).
+void write_file_atomically(const std::string& path, const std::string& content);
+
+// Installs SIGINT/SIGTERM handlers that only set a flag (first signal), so
+// long phases can stop cleanly. A second signal terminates at once.
+void install_interrupt_handlers();
+bool interrupted();
+// The signal that set the flag (0 if none).
+int interrupt_signal();
+
+}  // namespace limbmatch
