@@ -1,2 +1,3 @@
 # Tests of the jobs layer (limbmatch_test(NAME) builds tests/NAME.cpp).
 limbmatch_test(anthropometry_test)
+limbmatch_test(job_schema_test)
