@@ -1,1 +1,2 @@
 # Tests of the search layer (limbmatch_test(NAME) builds tests/NAME.cpp).
+limbmatch_test(design_problem_test)
