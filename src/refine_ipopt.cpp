@@ -68,7 +68,7 @@ class DesignTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_g(Index m, const Number* x, bool, Index, Number* g) override {
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
     problem_constraints(p_, x, c_.data());
     std::copy(c_.begin(), c_.begin() + m, g);
     return true;

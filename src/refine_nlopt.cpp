@@ -3,6 +3,7 @@
 // code (the C++ wrapper throws for several of them).
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -132,11 +133,33 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
       nlopt_destroy(opt);
       return out;
     }
-    double f = 0.0;
-    const nlopt_result r = nlopt_optimize(opt, out.x.data(), &f);
-    out.status = map_status(r);
-    out.message = nlopt_result_to_string(r);
-    if (const char* err = nlopt_get_errmsg(opt)) out.message += std::string(": ") + err;
+    // SLSQP's linearisation cannot move a position whose mass sits exactly at
+    // 0 (every derivative with respect to it vanishes there), so it stalls at
+    // such degenerate vertices, which grid designs often are. Start it a
+    // little inside every bound instead (the equalities are restored by the
+    // solve itself).
+    if (!cobyla)
+      for (unsigned i = 0; i < n; ++i) {
+        const double inset = 1e-3 * (problem.upper[i] - problem.lower[i]);
+        out.x[i] = std::clamp(out.x[i], problem.lower[i] + inset, problem.upper[i] - inset);
+      }
+    // SLSQP may stop on the objective's change before the equalities are
+    // tight; restarting it from where it stopped (a fresh quasi-Newton model)
+    // finishes the job. At most a few rounds within the evaluation budget.
+    const int budget = cobyla ? options.max_evaluations_derivative_free : options.max_iterations;
+    for (int round = 0; round < (cobyla ? 1 : 3); ++round) {
+      double f = 0.0;
+      const nlopt_result r = nlopt_optimize(opt, out.x.data(), &f);
+      out.status = map_status(r);
+      out.message = nlopt_result_to_string(r);
+      if (const char* err = nlopt_get_errmsg(opt)) out.message += std::string(": ") + err;
+      if (out.status != RefineStatus::converged || ctx.evaluations >= budget) break;
+      problem_constraints(problem, out.x.data(), ctx.c.data());
+      double worst = 0.0;
+      for (unsigned i = 0; i < meq; ++i) worst = std::max(worst, std::abs(ctx.c[i]));
+      if (worst <= options.equality_tolerance) break;
+      nlopt_set_maxeval(opt, budget - ctx.evaluations);
+    }
     out.evaluations = ctx.evaluations;
     out.iterations = ctx.evaluations;
   } catch (const std::exception& e) {

@@ -1,2 +1,3 @@
 # Tests of the search layer (limbmatch_test(NAME) builds tests/NAME.cpp).
 limbmatch_test(design_problem_test)
+limbmatch_test(refine_test)
