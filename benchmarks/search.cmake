@@ -1,1 +1,2 @@
 # Benchmarks of the search layer (limbmatch_benchmark(NAME) builds benchmarks/NAME.cpp).
+limbmatch_benchmark(refine_bench)
