@@ -1,3 +1,4 @@
 # Tests of the search layer (limbmatch_test(NAME) builds tests/NAME.cpp).
 limbmatch_test(design_problem_test)
 limbmatch_test(refine_test)
+limbmatch_test(enumerate_test)

@@ -1,8 +1,57 @@
-// Placeholder: `limbmatch search` is not part of this build yet.
+// `limbmatch search JOB.json [--threads N] [--force]`: enumerate a design
+// job's design space and print the search summary as JSON. Progress goes to
+// stderr, and only when stderr is a terminal.
+#include <cstdio>
+#include <iostream>
+
+#include <unistd.h>
+
 #include "commands.hpp"
+#include "limbmatch/search_json.hpp"
 
 namespace limbmatch::cli {
 
-void add_search(CLI::App&, Action&) {}
+void add_search(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("search", "Search a design job's design space; print the summary "
+                                           "(counts, best designs, Pareto set, sample) as JSON");
+  auto file = std::make_shared<std::string>();
+  auto threads = std::make_shared<int>(-1);
+  auto force = std::make_shared<bool>(false);
+  cmd->add_option("JOB", *file, "design job file")->required();
+  cmd->add_option("--threads", *threads, "worker threads (0 = all cores; default: the job's)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--force", *force, "search even a grid larger than the job's max_points");
+  cmd->callback([&action, file, threads, force] {
+    action = [file, threads, force] {
+      const Json doc = load_json_file(*file);
+      Diagnostics diag;
+      SearchJob job = parse_search_job(doc, diag);
+      diag.throw_if_any(*file);
+      if (*threads >= 0) job.options.threads = *threads;
+      const std::uint64_t points = grid_points(job.space, job.match, job.options);
+      if (!*force && static_cast<double>(points) > job.options.max_points) {
+        diag.add("search.max_points", "the grid has " + std::to_string(points) +
+                                          " points, more than max_points = " +
+                                          format_number(job.options.max_points) +
+                                          "; raise it, coarsen the grid or pass --force");
+        diag.throw_if_any(*file);
+      }
+      ProgressCallback progress;
+      if (::isatty(STDERR_FILENO))
+        progress = [last = -1](double f) mutable {
+          const int pct = static_cast<int>(f * 100.0);
+          if (pct != last) {
+            last = pct;
+            std::fprintf(stderr, "\rsearch: %3d%%", pct);
+            if (pct >= 100) std::fprintf(stderr, "\n");
+          }
+        };
+      const SearchSummary s =
+          search(job.space, job.target, job.match, job.options, job.objectives, &progress);
+      std::cout << search_summary_json(job.space, job.target, job.match, s).dump(2) << '\n';
+      return 0;
+    };
+  });
+}
 
 }  // namespace limbmatch::cli

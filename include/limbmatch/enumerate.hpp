@@ -1,0 +1,108 @@
+// Enumeration of a design space against target coefficients.
+//
+// Kinematic equivalence decouples: the shank's a, d involve only the shank's
+// variables; the thigh's e, f involve the thigh's variables and the shank
+// mass M2 (full also fixes M2 = s and M1 = k - s). The enumeration therefore
+// builds two lists, the shank candidates (shank assignments that match a, d)
+// and the thigh rows (thigh assignments with the interval of M2 for which
+// they match e, f), and a solution is a compatible (thigh row, shank
+// candidate) pair. `count.hpp` counts the pairs without visiting them.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "limbmatch/coefficients.hpp"
+#include "limbmatch/design_space.hpp"
+#include "limbmatch/search.hpp"
+
+namespace limbmatch {
+
+// Free masses per link the enumeration supports.
+inline constexpr std::size_t kMaxFreePerLink = 4;
+
+// The grid of one variable: value(i) = lo + i * step, i < count.
+struct GridAxis {
+  double lo = 0.0;        // first value
+  double step = 0.0;      // > 0
+  std::size_t count = 0;  // number of values, >= 1 (0 for an empty range)
+  double value(std::size_t i) const { return lo + static_cast<double>(i) * step; }
+};
+
+// The values of `r` on a grid of `step` from r.lo (the upper end is included
+// when it lies on the grid within 1e-9 steps).
+GridAxis grid_axis(Range r, double step);
+
+// Number of grid values of the link's gridded variables (eliminate: its
+// position variables, for full with two free masses all but the last one;
+// grid: all of its variables). Saturates at UINT64_MAX.
+std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
+                             const SearchOptions& options);
+
+// Variables of one link (mass, position variable per free mass), fixed size.
+using LinkVars = std::array<double, 2 * kMaxFreePerLink>;
+
+// A link assignment whose masses may depend linearly on lambda (similar
+// level): vars(lambda) = x0 + lambda * x1 (positions never do).
+struct LinkCandidate {
+  std::uint64_t index = 0;   // index in the link's grid (mixed radix, first variable slowest)
+  LinkVars x0{};
+  LinkVars x1{};
+  Range lambda{1.0, 1.0};    // admissible lambda of this link alone
+  LinkMoments moments;       // grid method: the link's moments
+  double mass0 = 0.0;        // link mass M(lambda) = mass0 + lambda * mass1 [kg]
+  double mass1 = 0.0;
+};
+
+// A thigh assignment. eliminate: masses = u - M2 * w (kinematic) or
+// c + lambda * g - M2 * w (similar); grid: x0 as it is.
+struct ThighRow {
+  LinkCandidate link;
+  LinkVars u{}, c{}, g{}, w{};
+  Range m2{0.0, 0.0};  // shank masses M2 [kg] for which the row matches (kinematic, grid)
+};
+
+enum class PairRule {
+  m2_interval,      // eliminate, kinematic: the shank's M2 lies in the row's interval
+  always,           // eliminate, full: the links are independent
+  lambda_interval,  // eliminate, similar: the thigh's and shank's lambda intervals meet
+  residual,         // grid: the pair's max relative residual is within the tolerance
+};
+
+// Everything an enumeration needs, built once (in parallel) and then shared
+// read-only by every worker.
+struct EnumerationPlan {
+  DesignSpace space;
+  Coefficients target;
+  MatchSpec match;
+  SearchOptions options;
+  PairRule rule = PairRule::m2_interval;
+  std::uint64_t thigh_grid = 0;  // grid sizes of the links (gridded variables only)
+  std::uint64_t shank_grid = 0;
+  std::uint64_t degenerate = 0;  // link tuples with a singular mass system (eliminate)
+  std::vector<LinkCandidate> shank;  // in increasing index
+  std::vector<ThighRow> thigh;       // in increasing index
+};
+
+// Builds the plan. Precondition: the space was validated for the method and
+// level (search_json.hpp reports what is not supported).
+EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
+                                 const MatchSpec& match, const SearchOptions& options);
+
+// One solution, valid during the visit: the design x(lambda) = x0 + lambda x1
+// over the admissible interval `lambda` ([1, 1] unless similar).
+struct SolutionView {
+  std::uint64_t index = 0;  // thigh index * shank_grid + shank index
+  const DesignVector* x0 = nullptr;
+  const DesignVector* x1 = nullptr;
+  Range lambda{1.0, 1.0};
+};
+
+// Visits, in increasing thigh row order, every solution whose shank candidate
+// lies in [begin, end) of plan.shank, and returns how many there were.
+std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, std::size_t end,
+                              const std::function<void(const SolutionView&)>& visit);
+
+}  // namespace limbmatch

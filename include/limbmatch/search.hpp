@@ -1,0 +1,87 @@
+// A design search: enumerate a design space against a reference's
+// coefficients (enumerate.hpp), count the solutions exactly and keep only
+// what is reported: the best design per objective, the Pareto set of
+// (total mass, mass ratio) and a deterministic sample.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "limbmatch/coefficients.hpp"
+#include "limbmatch/design_space.hpp"
+
+namespace limbmatch {
+
+enum class SearchMethod {
+  eliminate,  // grid some variables, solve the others exactly (no tolerance)
+  grid,       // grid every variable, keep points within a relative tolerance
+};
+
+enum class SolveFor {
+  masses,     // eliminate: grid the position variables, solve the masses
+  positions,  // eliminate: grid the masses, solve the positions (not available yet)
+};
+
+std::string to_string(SearchMethod m);
+std::string to_string(SolveFor s);
+
+struct SearchOptions {
+  SearchMethod method = SearchMethod::eliminate;
+  SolveFor solve = SolveFor::masses;
+  double position_step = 0.05;  // grid step of every position/offset variable [m], > 0
+  double mass_step = 0.1;       // grid step of every mass variable [kg], > 0 (grid method)
+  double tolerance = 1e-3;      // grid method: max relative coefficient residual, > 0
+  std::size_t sample = 20;      // size of the deterministic sample of solutions kept
+  int threads = 0;              // worker threads, 0 = all cores
+  double max_points = 1e11;     // a larger grid is refused (the CLI's --force overrides)
+};
+
+// One kept solution.
+struct KeptDesign {
+  std::uint64_t index = 0;  // grid index of the design (ties are broken by it)
+  DesignVector x;           // design variables (design_space.hpp order)
+  double lambda = 1.0;      // similar level: the common factor; 1 otherwise
+  double total_mass = 0.0;  // [kg], fixed parts included
+  double mass_ratio = 0.0;  // thigh-to-shank mass ratio M1 / M2
+};
+
+struct ObjectiveBest {
+  Objective objective;
+  bool found = false;  // false when there is no solution
+  double value = 0.0;  // objective_value (smaller is better)
+  KeptDesign design;
+};
+
+struct SearchSummary {
+  MatchLevel level = MatchLevel::kinematic;
+  SearchMethod method = SearchMethod::eliminate;
+  std::uint64_t points = 0;      // grid points covered (grid_points)
+  std::uint64_t solutions = 0;   // designs that match (similar: position tuples with an
+                                 // admissible lambda interval)
+  std::uint64_t degenerate = 0;  // eliminate: link tuples skipped because their mass system is
+                                 // singular (two masses at one point, a mass at the joint)
+  std::vector<ObjectiveBest> best;   // one per requested objective, in request order
+  std::vector<KeptDesign> pareto;    // non-dominated in (min total mass, max mass ratio),
+                                     // sorted by total mass
+  std::vector<KeptDesign> sample;    // up to options.sample solutions, sorted by index
+  int threads = 0;                   // threads used
+  double seconds = 0.0;              // wall time
+};
+
+// Grid points the search would cover: the product of the number of grid
+// values of every gridded variable. Throws nothing; 0 for an empty space.
+std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
+                          const SearchOptions& options);
+
+// Called with the fraction done, in [0, 1], from any thread (serialised).
+using ProgressCallback = std::function<void(double fraction)>;
+
+// Enumerates the design space. The result does not depend on the thread
+// count. The space must have been validated (search_json.hpp).
+SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
+                     const SearchOptions& options, const std::vector<Objective>& objectives,
+                     ProgressCallback* progress = nullptr);
+
+}  // namespace limbmatch
