@@ -50,7 +50,9 @@ Surface parse_surface(const Json& j, const std::string& path, Diagnostics& diag)
     if (point) s.point = *point;
     if (normal) {
       if (normal->norm() > 0.0) {
-        s.normal = normal->normalized();
+        // Normalised, but a unit vector is kept bit for bit so that the
+        // resolved scenario reads back to itself.
+        s.normal = std::abs(normal->norm() - 1.0) <= 1e-15 ? *normal : normal->normalized();
       } else {
         diag.add(r.path("normal"), "must not be the zero vector");
       }
