@@ -2,3 +2,5 @@
 limbmatch_test(design_problem_test)
 limbmatch_test(refine_test)
 limbmatch_test(enumerate_test)
+limbmatch_test(count_test)
+limbmatch_test(search_regression_test)

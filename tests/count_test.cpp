@@ -1,0 +1,87 @@
+// Exact counting: interval counting against direct loops, and the counts of
+// count_solutions against search() and against the brute force.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "brute_force.hpp"
+#include "limbmatch/count.hpp"
+#include "limbmatch/search.hpp"
+#include "limbmatch/search_json.hpp"
+#include "test_support.hpp"
+
+namespace limbmatch {
+namespace {
+
+SearchJob load_job(const std::string& relative) {
+  Diagnostics diag;
+  SearchJob job = parse_search_job(load_json_file(test::source_path(relative)), diag);
+  diag.throw_if_any(relative);
+  return job;
+}
+
+TEST(Count, IntervalHitsMatchDirectLoop) {
+  std::mt19937 rng(7);
+  // Values on a coarse lattice so that many points sit exactly on interval ends.
+  std::uniform_int_distribution<int> u(0, 40);
+  std::vector<Range> intervals;
+  for (int i = 0; i < 500; ++i) {
+    double a = 0.25 * u(rng), b = 0.25 * u(rng);
+    if (a > b) std::swap(a, b);
+    intervals.push_back({a, b});
+  }
+  std::vector<double> xs;
+  for (int i = 0; i < 300; ++i) xs.push_back(0.25 * u(rng) - 0.5);
+  std::uint64_t direct = 0;
+  for (double x : xs)
+    for (const auto& r : intervals) direct += (r.lo <= x && x <= r.hi) ? 1 : 0;
+  EXPECT_EQ(count_interval_hits(intervals, xs), direct);
+  EXPECT_EQ(count_interval_hits({}, xs), 0u);
+}
+
+TEST(Count, EqualsSearchForEveryLevelAndMethod) {
+  SearchJob kin = load_job("problems/sys_h_kinematic.json");
+  kin.options.position_step = 0.01;
+  SearchJob full = load_job("problems/sys_h_full.json");
+  full.options.position_step = 0.002;
+  SearchJob similar = kin;
+  similar.match = {MatchLevel::similar, {0.6, 1.0}};
+  similar.space.shank.fixed.masses.push_back({0.3, 0.2});
+  similar.options.position_step = 0.025;
+  SearchJob grid = load_job("problems/sys_h_kinematic.json");
+  grid.options.method = SearchMethod::grid;
+  grid.options.mass_step = 0.25;
+  grid.options.tolerance = 0.01;
+  for (const SearchJob* job : {&kin, &full, &similar, &grid}) {
+    const CountResult c = count_solutions(job->space, job->target, job->match, job->options);
+    const SearchSummary s = search(job->space, job->target, job->match, job->options, {});
+    EXPECT_GT(c.solutions, 0u);
+    EXPECT_EQ(c.solutions, s.solutions);
+    EXPECT_EQ(c.degenerate, s.degenerate);
+  }
+  EXPECT_TRUE(count_solutions(kin.space, kin.target, kin.match, kin.options).by_intervals);
+}
+
+// The interval count on a 0.02 m grid against the brute force over every
+// position tuple (~10^5 tuples, each realised and solved by the test itself).
+TEST(Count, KinematicIntervalCountMatchesBruteForce) {
+  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  job.options.position_step = 0.02;
+  const CountResult c = count_solutions(job.space, job.target, job.match, job.options);
+  ASSERT_TRUE(c.by_intervals);
+  const auto brute =
+      test::brute_force_eliminate(job.space, job.target, job.match, job.options.position_step);
+  EXPECT_EQ(c.solutions, brute.size());
+  EXPECT_GT(brute.size(), 1000u);
+}
+
+TEST(Count, FullIsTheProductOfTheLinks) {
+  const SearchJob job = load_job("problems/sys_h_full.json");
+  const CountResult c = count_solutions(job.space, job.target, job.match, job.options);
+  EXPECT_EQ(c.solutions, c.thigh_rows * c.shank_rows);
+  EXPECT_GT(c.thigh_rows, 1u);
+  EXPECT_GT(c.shank_rows, 1u);
+}
+
+}  // namespace
+}  // namespace limbmatch
