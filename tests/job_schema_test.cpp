@@ -16,12 +16,9 @@ namespace {
 
 // Exit code of validating `instance` against the schema (0 = valid).
 int validate(const std::string& instance) {
-  const std::string cmd =
-      "/usr/bin/python3 -c \"import json,sys,jsonschema; "
-      "s=json.load(open(sys.argv[1])); i=json.load(open(sys.argv[2])); "
-      "jsonschema.validators.validator_for(s).check_schema(s); "
-      "jsonschema.validate(i, s)\" " +
-      test::source_path("schema/job.schema.json") + " " + instance + " >/dev/null 2>&1";
+  const std::string cmd = "/usr/bin/python3 " + test::source_path("tests/validate_json.py") + " " +
+                          test::source_path("schema/job.schema.json") + " " + instance +
+                          " >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
