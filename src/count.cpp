@@ -35,18 +35,14 @@ std::uint64_t count_interval_hits(const std::vector<Range>& intervals,
 
 CountResult count_solutions(const EnumerationPlan& plan) {
   CountResult out;
-  out.thigh_rows = plan.thigh.size();
-  out.shank_rows = plan.shank.size();
+  out.thigh_rows = plan.thigh_m2.size();
+  out.shank_rows = plan.shank_m2.size();
   out.degenerate = plan.degenerate;
   if (plan.rule == PairRule::always) {
     out.solutions = out.thigh_rows * out.shank_rows;
     out.by_intervals = true;
   } else if (plan.rule == PairRule::m2_interval) {
-    std::vector<Range> intervals(plan.thigh.size());
-    for (std::size_t i = 0; i < plan.thigh.size(); ++i) intervals[i] = plan.thigh[i].m2;
-    std::vector<double> m2(plan.shank.size());
-    for (std::size_t i = 0; i < plan.shank.size(); ++i) m2[i] = plan.shank[i].mass0;
-    out.solutions = count_interval_hits(intervals, m2);
+    out.solutions = count_interval_hits(plan.thigh_m2, plan.shank_m2);
     out.by_intervals = true;
   } else {
     const auto none = [](const SolutionView&) {};
@@ -62,7 +58,9 @@ CountResult count_solutions(const EnumerationPlan& plan) {
 
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
                             const MatchSpec& match, const SearchOptions& options) {
-  return count_solutions(plan_enumeration(space, target, match, options));
+  // The exact-interval rules need no rows; the pair rules visit them.
+  const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;
+  return count_solutions(plan_enumeration(space, target, match, options, !lean));
 }
 
 }  // namespace limbmatch

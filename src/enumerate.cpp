@@ -113,19 +113,24 @@ struct LinkTarget {
   double Sc = 0.0, Jc = 0.0;          // thigh: M2's share (l1, l1^2); shank: 0
 };
 
-// Enumerates a link's grid, calling make(index, vars) for every tuple in
-// increasing index. The outermost axis runs in parallel; the rows of each of
-// its values are concatenated in order, so the result is thread-independent.
-template <class Row, class Make>
-std::vector<Row> build_rows(const DesignLink& link, const std::vector<std::size_t>& vars,
-                            const std::vector<GridAxis>& axes, Make make) {
+// Enumerates a link's grid, calling make(index, vars, rows) for every tuple
+// in increasing index. The outermost axis runs in parallel; the rows of each
+// of its values are concatenated in order, so the result is
+// thread-independent. key(row) goes to `keys` for every row; the rows
+// themselves are kept only if `rows` is given (the exact count needs only the
+// keys, which keeps memory small on fine grids).
+template <class Row, class Key, class Make, class KeyOf>
+void build_rows(const std::vector<std::size_t>& vars, const std::vector<GridAxis>& axes, Make make,
+                KeyOf key, std::vector<Row>* rows, std::vector<Key>& keys) {
   const std::size_t outer = axes.empty() ? 1 : axes[0].count;
   std::vector<std::vector<Row>> parts(outer);
+  std::vector<std::vector<Key>> key_parts(outer);
   const std::uint64_t inner = axes.empty() ? 1 : axes_size(axes) / std::max<std::size_t>(1, outer);
   tbb::parallel_for(std::size_t{0}, outer, [&](std::size_t i0) {
     LinkVars x{};
     std::vector<std::size_t> digit(axes.size(), 0);
     if (!axes.empty()) digit[0] = i0;
+    std::vector<Row> part;
     for (std::uint64_t k = 0; k < inner; ++k) {
       // Decode k into the inner digits (last axis fastest).
       std::uint64_t rest = k;
@@ -134,14 +139,15 @@ std::vector<Row> build_rows(const DesignLink& link, const std::vector<std::size_
         rest /= axes[a].count;
       }
       for (std::size_t a = 0; a < axes.size(); ++a) x[vars[a]] = axes[a].value(digit[a]);
-      const std::uint64_t index = static_cast<std::uint64_t>(i0) * inner + k;
-      make(index, x, parts[i0]);
+      make(static_cast<std::uint64_t>(i0) * inner + k, x, part);
     }
+    key_parts[i0].reserve(part.size());
+    for (const Row& r : part) key_parts[i0].push_back(key(r));
+    if (rows) parts[i0] = std::move(part);
   });
-  (void)link;
-  std::vector<Row> out;
-  for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
-  return out;
+  for (auto& p : key_parts) keys.insert(keys.end(), p.begin(), p.end());
+  if (rows)
+    for (auto& p : parts) rows->insert(rows->end(), p.begin(), p.end());
 }
 
 // 2x2 system of two free masses at r0, r1: m0 r0 + m1 r1 = S, m0 r0^2 + m1 r1^2 = J.
@@ -283,6 +289,7 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
     sparts[i0].push_back(c);
   });
   for (auto& p : sparts) plan.shank.insert(plan.shank.end(), p.begin(), p.end());
+  for (const auto& c : plan.shank) plan.shank_m2.push_back(c.mass0);
   if (plan.shank.empty()) return;
 
   double m2lo = kInf, m2hi = -kInf;
@@ -314,12 +321,13 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
     tparts[i0].push_back(row);
   });
   for (auto& p : tparts) plan.thigh.insert(plan.thigh.end(), p.begin(), p.end());
+  for (const auto& r : plan.thigh) plan.thigh_m2.push_back(r.m2);
 }
 
 void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh_vars,
                     const std::vector<GridAxis>& thigh_axes,
                     const std::vector<std::size_t>& shank_vars,
-                    const std::vector<GridAxis>& shank_axes) {
+                    const std::vector<GridAxis>& shank_axes, bool keep) {
   const DesignSpace& sp = plan.space;
   const Coefficients& t = plan.target;
   const MatchLevel level = plan.match.level;
@@ -348,8 +356,8 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
   tt.Sc = l1;
   tt.Jc = l1 * l1;
 
-  plan.shank = build_rows<LinkCandidate>(
-      sp.shank, shank_vars, shank_axes,
+  build_rows<LinkCandidate, double>(
+      shank_vars, shank_axes,
       [&](std::uint64_t idx, LinkVars x, std::vector<LinkCandidate>& out) {
         double r[kMaxFreePerLink];
         if (!positions_ok(sp.shank, x.data(), r) && level != MatchLevel::full) return;
@@ -395,10 +403,12 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
           c.mass1 = g0 + g1;
         }
         out.push_back(c);
-      });
+      },
+      [](const LinkCandidate& c) { return c.mass0; }, keep ? &plan.shank : nullptr,
+      plan.shank_m2);
 
-  plan.thigh = build_rows<ThighRow>(
-      sp.thigh, thigh_vars, thigh_axes,
+  build_rows<ThighRow, Range>(
+      thigh_vars, thigh_axes,
       [&](std::uint64_t idx, LinkVars x, std::vector<ThighRow>& out) {
         double r[kMaxFreePerLink];
         if (!positions_ok(sp.thigh, x.data(), r) && level != MatchLevel::full) return;
@@ -436,7 +446,8 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
           tm.solve(tt.Sl, tt.Jl, row.g[0], row.g[2]);
         }
         out.push_back(row);
-      });
+      },
+      [](const ThighRow& r) { return r.m2; }, keep ? &plan.thigh : nullptr, plan.thigh_m2);
   plan.degenerate = degenerate.load();
 }
 
@@ -453,7 +464,8 @@ std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
 }
 
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
-                                 const MatchSpec& match, const SearchOptions& options) {
+                                 const MatchSpec& match, const SearchOptions& options,
+                                 bool keep_rows) {
   EnumerationPlan plan;
   plan.space = space;
   plan.target = target;
@@ -473,7 +485,7 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
     plan.rule = match.level == MatchLevel::full      ? PairRule::always
                 : match.level == MatchLevel::similar ? PairRule::lambda_interval
                                                      : PairRule::m2_interval;
-    plan_eliminate(plan, tv, ta, sv, sa);
+    plan_eliminate(plan, tv, ta, sv, sa, keep_rows);
   }
   return plan;
 }

@@ -82,14 +82,18 @@ struct EnumerationPlan {
   std::uint64_t thigh_grid = 0;  // grid sizes of the links (gridded variables only)
   std::uint64_t shank_grid = 0;
   std::uint64_t degenerate = 0;  // link tuples with a singular mass system (eliminate)
-  std::vector<LinkCandidate> shank;  // in increasing index
-  std::vector<ThighRow> thigh;       // in increasing index
+  std::vector<LinkCandidate> shank;  // in increasing index (empty unless rows are kept)
+  std::vector<ThighRow> thigh;       // in increasing index (empty unless rows are kept)
+  std::vector<double> shank_m2;      // shank mass M2 of each shank candidate [kg]
+  std::vector<Range> thigh_m2;       // M2 interval of each thigh row [kg]
 };
 
 // Builds the plan. Precondition: the space was validated for the method and
-// level (search_json.hpp reports what is not supported).
+// level (search_json.hpp reports what is not supported). Without `keep_rows`
+// (eliminate only) just shank_m2 and thigh_m2 are filled: enough to count.
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
-                                 const MatchSpec& match, const SearchOptions& options);
+                                 const MatchSpec& match, const SearchOptions& options,
+                                 bool keep_rows = true);
 
 // One solution, valid during the visit: the design x(lambda) = x0 + lambda x1
 // over the admissible interval `lambda` ([1, 1] unless similar).

@@ -1,0 +1,110 @@
+// Enumeration and exact counting on paper 2's Sys H set-up.
+//   CountKinematic1mm/threads:N  exact kinematic count on a 1 mm position grid
+//   BruteForceCount10mm          the same count on a 10 mm grid by a plain loop over
+//                                every position tuple (realize + coefficients + 4x4 solve),
+//                                checked against count_solutions
+//   GridMethod                   tolerance grid over every variable (>= 1e9 points)
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Dense>
+#include <tbb/task_arena.h>
+
+#include "limbmatch/count.hpp"
+#include "limbmatch/search.hpp"
+#include "limbmatch/search_json.hpp"
+
+namespace limbmatch {
+namespace {
+
+SearchJob sys_h_job() {
+  Diagnostics diag;
+  SearchJob job = parse_search_job(
+      load_json_file(std::string(LIMBMATCH_SOURCE_DIR) + "/problems/sys_h_kinematic.json"), diag);
+  diag.throw_if_any("sys_h_kinematic.json");
+  return job;
+}
+
+// Position tuples of a link with l_a in [0, A], offset l_b in [0, B] and
+// l_a + l_b <= L, on a grid of n steps per metre (integer arithmetic).
+double link_tuples(long A, long B, long L) {
+  double n = 0;
+  for (long a = 0; a <= A; ++a)
+    for (long b = 0; b <= B; ++b) n += (a + b <= L) ? 1 : 0;
+  return n;
+}
+
+void CountKinematic1mm(benchmark::State& state) {
+  SearchJob job = sys_h_job();
+  job.options.position_step = 0.001;
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  CountResult c;
+  for (auto _ : state) {
+    arena.execute([&] { c = count_solutions(job.space, job.target, job.match, job.options); });
+    benchmark::DoNotOptimize(c.solutions);
+  }
+  state.counters["solutions"] = static_cast<double>(c.solutions);
+  state.counters["grid_points"] = static_cast<double>(grid_points(job.space, job.match, job.options));
+  state.counters["on_link_tuples"] = link_tuples(400, 400, 600) * link_tuples(200, 400, 500);
+  state.counters["thigh_rows"] = static_cast<double>(c.thigh_rows);
+  state.counters["shank_rows"] = static_cast<double>(c.shank_rows);
+  state.counters["degenerate"] = static_cast<double>(c.degenerate);
+}
+BENCHMARK(CountKinematic1mm)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond);
+
+// Independent of enumerate.cpp: masses from the linear system probed through
+// coefficients(realize()), solved by Eigen, checked with admissible().
+void BruteForceCount10mm(benchmark::State& state) {
+  SearchJob job = sys_h_job();
+  job.options.position_step = 0.01;
+  const DesignSpace& s = job.space;
+  std::uint64_t brute = 0;
+  for (auto _ : state) {
+    brute = 0;
+    DesignVector x(8, 0.0);
+    auto adef = [](const Coefficients& c) -> Eigen::Vector4d { return {c.a, c.d, c.e, c.f}; };
+    for (int i0 = 0; i0 <= 40; ++i0)
+      for (int i1 = 0; i1 <= 40; ++i1)
+        for (int i2 = 0; i2 <= 20; ++i2)
+          for (int i3 = 0; i3 <= 40; ++i3) {
+            x = {0, i0 * 0.01, 0, i1 * 0.01, 0, i2 * 0.01, 0, i3 * 0.01};
+            const Eigen::Vector4d base = adef(coefficients(realize(s, x)));
+            Eigen::Matrix4d A;
+            for (int k = 0; k < 4; ++k) {
+              DesignVector y = x;
+              y[2 * k] = 1.0;
+              A.col(k) = adef(coefficients(realize(s, y))) - base;
+            }
+            Eigen::FullPivLU<Eigen::Matrix4d> lu(A);
+            if (lu.rank() < 4) continue;
+            const Eigen::Vector4d m = lu.solve(adef(job.target) - base);
+            for (int k = 0; k < 4; ++k) x[2 * k] = m[k];
+            if (admissible(s, x, kTieTolerance)) ++brute;
+          }
+    benchmark::DoNotOptimize(brute);
+  }
+  const CountResult c = count_solutions(job.space, job.target, job.match, job.options);
+  state.counters["brute_force"] = static_cast<double>(brute);
+  state.counters["count_solutions"] = static_cast<double>(c.solutions);
+  if (brute != c.solutions) state.SkipWithError("brute force and interval count differ");
+}
+BENCHMARK(BruteForceCount10mm)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void GridMethod(benchmark::State& state) {
+  SearchJob job = sys_h_job();
+  job.options.method = SearchMethod::grid;
+  job.options.mass_step = 0.1;
+  job.options.position_step = 0.05;
+  job.options.tolerance = 1e-3;
+  job.options.threads = 2;
+  SearchSummary s;
+  for (auto _ : state) {
+    s = search(job.space, job.target, job.match, job.options, job.objectives);
+    benchmark::DoNotOptimize(s.solutions);
+  }
+  state.counters["points"] = static_cast<double>(s.points);
+  state.counters["solutions"] = static_cast<double>(s.solutions);
+}
+BENCHMARK(GridMethod)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace limbmatch
