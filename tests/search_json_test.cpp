@@ -1,0 +1,190 @@
+// Parsing of a design job's search sections (every problem with its JSON
+// path), the design and summary writers, and `limbmatch search`.
+#include <gtest/gtest.h>
+
+#include "limbmatch/search_json.hpp"
+#include "test_support.hpp"
+
+namespace limbmatch {
+namespace {
+
+Json base_job() {
+  return Json::parse(test::read_file(test::source_path("problems/sys_h_kinematic.json")));
+}
+
+// The problems reported for a document, as "path: reason" lines.
+std::vector<InputProblem> problems_of(const Json& doc) {
+  Diagnostics diag;
+  parse_search_job(doc, diag);
+  return diag.problems();
+}
+
+bool has_problem(const Json& doc, const std::string& path, const std::string& words) {
+  for (const auto& p : problems_of(doc))
+    if (p.path == path && p.reason.find(words) != std::string::npos) return true;
+  return false;
+}
+
+std::string dump_problems(const Json& doc) {
+  std::string s;
+  for (const auto& p : problems_of(doc)) s += p.path + ": " + p.reason + "\n";
+  return s;
+}
+
+TEST(SearchJson, ParsesTheShippedJob) {
+  Diagnostics diag;
+  const SearchJob job = parse_search_job(base_job(), diag);
+  ASSERT_TRUE(diag.empty()) << dump_problems(base_job());
+  EXPECT_EQ(job.space.variable_count(), 8u);
+  EXPECT_EQ(job.space.thigh.length, 0.6);
+  EXPECT_EQ(job.space.thigh.free[1].anchor, PositionAnchor::previous);
+  EXPECT_EQ(job.space.thigh.free[0].anchor, PositionAnchor::joint);
+  EXPECT_EQ(job.space.shank.free[1].mass.hi, 3.0);
+  EXPECT_EQ(job.match.level, MatchLevel::kinematic);
+  EXPECT_EQ(job.options.method, SearchMethod::eliminate);
+  EXPECT_EQ(job.options.position_step, 0.05);
+  ASSERT_EQ(job.objectives.size(), 5u);
+  EXPECT_EQ(job.objectives[4].kind, ObjectiveKind::closest);
+  EXPECT_NEAR(job.target.d, 0.65, 1e-15);  // 2.0 x 0.1 + 1.5 x 0.3 (Sys H)
+}
+
+TEST(SearchJson, DefaultsForEverythingButReferenceAndDesign) {
+  Json doc = base_job();
+  for (const char* k : {"limbmatch", "description", "match", "search", "objectives"}) doc.erase(k);
+  Diagnostics diag;
+  const SearchJob job = parse_search_job(doc, diag);
+  ASSERT_TRUE(diag.empty()) << dump_problems(doc);
+  const SearchOptions d;
+  EXPECT_EQ(job.match.level, MatchLevel::kinematic);
+  EXPECT_EQ(job.options.method, d.method);
+  EXPECT_EQ(job.options.tolerance, d.tolerance);
+  EXPECT_EQ(job.options.max_points, d.max_points);
+  EXPECT_EQ(job.objectives.size(), 4u);
+  EXPECT_FALSE(job.refine_enabled);
+  // Missing reference or design are reported.
+  Json empty = Json::object();
+  EXPECT_TRUE(has_problem(empty, "reference", "")) << dump_problems(empty);
+  EXPECT_TRUE(has_problem(empty, "design", "")) << dump_problems(empty);
+}
+
+TEST(SearchJson, UnknownKeysReportedVerifyAndOutputAccepted) {
+  Json doc = base_job();
+  doc["verify"] = {{"enabled", true}};
+  doc["output"] = {{"designs_csv", true}};
+  EXPECT_TRUE(problems_of(doc).empty()) << dump_problems(doc);
+  doc["serach"] = Json::object();
+  doc["design"]["thigh"]["free"][0]["colour"] = "red";
+  EXPECT_TRUE(has_problem(doc, "serach", "")) << dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "design.thigh.free[0].colour", "")) << dump_problems(doc);
+}
+
+TEST(SearchJson, RangesAndAnchorsChecked) {
+  Json doc = base_job();
+  doc["design"]["thigh"]["free"][1]["offset"] = {0.3, 0.1};
+  EXPECT_TRUE(has_problem(doc, "design.thigh.free[1].offset", "inverted")) << dump_problems(doc);
+  doc = base_job();
+  doc["design"]["shank"]["free"][0]["mass"] = {-1.0, 2.0};
+  EXPECT_TRUE(has_problem(doc, "design.shank.free[0].mass", ">= 0")) << dump_problems(doc);
+  doc = base_job();
+  doc["design"]["shank"]["free"][0]["offset"] = {0.0, 0.1};
+  EXPECT_TRUE(has_problem(doc, "design.shank.free[0]", "exactly one")) << dump_problems(doc);
+  doc = base_job();
+  doc["design"]["shank"]["free"][0]["position"] = 0.1;
+  EXPECT_TRUE(has_problem(doc, "design.shank.free[0].position", "range")) << dump_problems(doc);
+  doc = base_job();
+  doc["search"]["position_step"] = 0.0;
+  EXPECT_TRUE(has_problem(doc, "search.position_step", "> 0")) << dump_problems(doc);
+  doc = base_job();
+  doc["objectives"] = {"min_mass", {{"closest", {1.0, 2.0}}}};
+  EXPECT_TRUE(has_problem(doc, "objectives[1].closest", "8 numbers")) << dump_problems(doc);
+  doc = base_job();
+  doc["match"] = {{"level", "similar"}, {"lambda", {1.0, 0.5}}};
+  EXPECT_TRUE(has_problem(doc, "match.lambda", "inverted")) << dump_problems(doc);
+}
+
+TEST(SearchJson, DifferentLinkLengthIsInfeasible) {
+  Json doc = base_job();
+  doc["design"]["thigh"]["length"] = 0.55;
+  EXPECT_TRUE(has_problem(doc, "design.thigh.length", "infeasible")) << dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "design.thigh.length", "0.6")) << dump_problems(doc);
+}
+
+TEST(SearchJson, UnreachableTargetNamesCoefficientAndInterval) {
+  Json doc = base_job();
+  // Shank masses of at most 0.5 kg each: d <= 0.5 x 0.2 + 0.5 x 0.5 = 0.35 < 0.65.
+  doc["design"]["shank"]["free"][0]["mass"] = {0.0, 0.5};
+  doc["design"]["shank"]["free"][1]["mass"] = {0.0, 0.5};
+  const std::string all = dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "design", "cannot reach a = 0.15")) << all;
+  EXPECT_TRUE(has_problem(doc, "design", "cannot reach d = 0.6")) << all;
+  EXPECT_NE(all.find("the design space gives [0, "), std::string::npos) << all;
+  // Full equivalence also needs k and s within reach.
+  doc = base_job();
+  doc["match"] = "full";
+  doc["design"]["thigh"]["free"][0]["mass"] = {0.0, 1.0};
+  doc["design"]["thigh"]["free"][1]["mass"] = {0.0, 1.0};
+  EXPECT_TRUE(has_problem(doc, "design", "cannot reach k = 11")) << dump_problems(doc);
+}
+
+TEST(SearchJson, UnsupportedCombinationsAreSaid) {
+  Json doc = base_job();
+  doc["search"]["solve"] = "positions";
+  EXPECT_TRUE(has_problem(doc, "search.solve", "not available")) << dump_problems(doc);
+  doc = base_job();
+  doc.erase("objectives");
+  doc["design"]["thigh"]["free"].push_back({{"mass", {0, 1}}, {"position", {0, 0.5}}});
+  EXPECT_TRUE(has_problem(doc, "design.thigh.free", "exactly 2")) << dump_problems(doc);
+}
+
+TEST(SearchJson, DesignWriterReevaluatesTheDesign) {
+  Diagnostics diag;
+  const SearchJob job = parse_search_job(base_job(), diag);
+  KeptDesign d;
+  d.x = {4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};  // Sys H itself
+  d.total_mass = 11.0;
+  d.mass_ratio = 7.5 / 3.5;
+  const Json j = design_json(job.space, job.target, job.match, d);
+  EXPECT_EQ(j["variables"]["m1b"], 3.5);
+  EXPECT_EQ(j["variables"]["l1b"], 0.2);
+  EXPECT_NEAR(j["positions"]["m1b"].get<double>(), 0.4, 1e-15);
+  EXPECT_NEAR(j["coefficients"]["a"].get<double>(), 0.155, 1e-15);
+  EXPECT_LT(j["max_residual"].get<double>(), 1e-15);
+  EXPECT_EQ(j["lambda"], 1.0);
+}
+
+TEST(SearchCli, PrintsTheSummary) {
+  const auto r = test::run_cli("search " + test::source_path("problems/sys_h_kinematic.json") +
+                               " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // stderr is not a terminal: no progress
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["solutions"], 469);
+  EXPECT_EQ(j["points"], 3645);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["best"].size(), 5u);
+  EXPECT_EQ(j["best"][4]["objective"], "closest");
+  EXPECT_LT(j["best"][4]["value"].get<double>(), 1e-20);  // Sys H itself is on the grid
+  EXPECT_EQ(j["sample"].size(), 10u);
+  EXPECT_FALSE(j["pareto"].empty());
+}
+
+TEST(SearchCli, BadJobAndTooLargeGridExitTwo) {
+  Json doc = base_job();
+  doc["design"]["thigh"]["length"] = 0.7;
+  const auto bad = test::run_cli("search " + test::write_temp("bad_job.json", doc.dump()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(bad.out.empty());
+  EXPECT_NE(bad.err.find("design.thigh.length"), std::string::npos) << bad.err;
+  doc = base_job();
+  doc["search"]["max_points"] = 1000;
+  const std::string file = test::write_temp("big_job.json", doc.dump());
+  const auto refused = test::run_cli("search " + file);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_TRUE(refused.out.empty());
+  EXPECT_NE(refused.err.find("3645"), std::string::npos) << refused.err;
+  const auto forced = test::run_cli("search " + file + " --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+}
+
+}  // namespace
+}  // namespace limbmatch
