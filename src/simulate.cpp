@@ -68,6 +68,7 @@ struct SimBuffers {
   double bs_max_step = 0.0;
   std::vector<double> g0;  // guard values at the start of the current step
   std::vector<double> gd0; // and their rates
+  std::vector<double> g1, gd1;  // the same at the end of the step
 };
 
 SimWorkspace::SimWorkspace() : buffers(std::make_unique<SimBuffers>()) {}
@@ -176,10 +177,14 @@ class Driver {
       if (locked_) return {-unlock_acc(sys_, x[0], x[2], torques_at(sc_.torques, t)), 0.0};
       return {x[0] - x[1], x[2] - x[3]};
     }
+    // Foot position and velocity, one sine and cosine per angle (this runs
+    // at every step end and every root-finding iteration).
     const Surface& s = sc_.surfaces[static_cast<std::size_t>(i - 1)];
-    const Vec2 q = q_of(x);
-    const Vec2 v = foot_jacobian(sys_.coefficient_model, q) * qd_of(x);
-    return {surface_gap(s, foot_position(sys_.coefficient_model, q)), s.normal.dot(v)};
+    const double l1 = sys_.coefficient_model.l1, l2 = sys_.coefficient_model.l2;
+    const double s1 = std::sin(x[0]), c1 = std::cos(x[0]), s2 = std::sin(x[1]), c2 = std::cos(x[1]);
+    const Vec2 p(l1 * s1 + l2 * s2, -l1 * c1 - l2 * c2);
+    const Vec2 v(l1 * x[2] * c1 + l2 * x[3] * c2, l1 * x[2] * s1 + l2 * x[3] * s2);
+    return {surface_gap(s, p), s.normal.dot(v)};
   }
   bool guard_active(int i) const { return i > 0 || sc_.knee_lock; }
   int guard_count() const { return 1 + static_cast<int>(sc_.surfaces.size()); }
@@ -333,9 +338,13 @@ class Driver {
       if (sc_.knee_lock) {
         if (!locked_) {
           const double kappa = x_[0] - x_[1], rate = x_[2] - x_[3];
-          if (kappa <= kAtZero &&
-              (rate < -kApproach ||
-               (rate <= kApproach && accelerations(x_, t_)[0] - accelerations(x_, t_)[1] <= 0.0))) {
+          auto flexing = [&] {
+            const Vec2 a = accelerations(x_, t_);
+            return a[0] - a[1] > 0.0;
+          };
+          // Closing, or at rest at full extension with the free knee pushed
+          // into hyperextension: the stop engages.
+          if (kappa <= kAtZero && (rate < -kApproach || (rate <= kApproach && !flexing()))) {
             apply_lock();
             acted = true;
           }
@@ -445,6 +454,8 @@ void Driver<Dense>::run() {
   res_.events.reserve(static_cast<std::size_t>(sc_.max_events) + 2);
   buf_.g0.resize(static_cast<std::size_t>(guard_count()));
   buf_.gd0.resize(static_cast<std::size_t>(guard_count()));
+  buf_.g1.resize(static_cast<std::size_t>(guard_count()));
+  buf_.gd1.resize(static_cast<std::size_t>(guard_count()));
 
   if (sc_.knee_lock && s0.knee() < 0.0) {
     stop(SimStatus::invalid_initial_state, "the knee starts hyperextended with the lock on");
@@ -491,6 +502,8 @@ void Driver<Dense>::run() {
       const GuardValue v0{buf_.g0[static_cast<std::size_t>(i)],
                           buf_.gd0[static_cast<std::size_t>(i)]};
       const GuardValue v1 = guard(i, x_end, t_end);
+      buf_.g1[static_cast<std::size_t>(i)] = v1.g;
+      buf_.gd1[static_cast<std::size_t>(i)] = v1.gd;
       if (const auto tc = crossing(i, t0, t_end, v0, v1); tc && *tc < best_t) {
         best_t = *tc;
         best = i;
@@ -523,11 +536,8 @@ void Driver<Dense>::run() {
       stop(SimStatus::completed, "reached the end time");
       break;
     }
-    for (int i = 0; i < guard_count(); ++i) {
-      const GuardValue v = guard(i, x_, t_);
-      buf_.g0[static_cast<std::size_t>(i)] = v.g;
-      buf_.gd0[static_cast<std::size_t>(i)] = v.gd;
-    }
+    std::swap(buf_.g0, buf_.g1);  // the step's end values start the next step
+    std::swap(buf_.gd0, buf_.gd1);
   }
   res_.end_time = t_;
   res_.final_state = swing_state(x_);

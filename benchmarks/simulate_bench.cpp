@@ -1,0 +1,75 @@
+// Cost of the swing simulator: one right-hand side on each dynamics path, and
+// one Sys H swing from toe-off (2 s, knee-lock events and an inelastic wall,
+// rtol = atol = 1e-10) on each path with a reused workspace.
+#include <benchmark/benchmark.h>
+
+#include "limbmatch/body_dynamics.hpp"
+#include "limbmatch/simulate.hpp"
+
+namespace limbmatch {
+namespace {
+
+Limb sys_h() {
+  Limb limb;
+  limb.thigh = {0.6, {{4.0, 0.2}, {3.5, 0.4}}, {}};
+  limb.shank = {0.5, {{2.0, 0.1}, {1.5, 0.3}}, {}};
+  return limb;
+}
+
+// problems/sys_h_swing.json
+Scenario toe_off() {
+  Scenario sc;
+  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
+  sc.duration = 2.0;
+  sc.sample_interval = 0.01;
+  sc.surfaces = {make_wall(0.3, 0.0, KneeImpact::rigid)};
+  return sc;
+}
+
+void BM_RhsCoefficients(benchmark::State& state) {
+  const SwingModel m = swing_model(sys_h());
+  Vec2 q(0.3, -0.2), qd(1.0, 2.0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q);
+    const Vec2 qdd = free_accelerations(m, q, qd);
+    benchmark::DoNotOptimize(qdd);
+  }
+}
+BENCHMARK(BM_RhsCoefficients);
+
+void BM_RhsBodies(benchmark::State& state) {
+  const BodyModel m = body_model(sys_h());
+  Vec2 q(0.3, -0.2), qd(1.0, 2.0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q);
+    const Vec2 qdd = body_free_accelerations(m, q, qd);
+    benchmark::DoNotOptimize(qdd);
+  }
+}
+BENCHMARK(BM_RhsBodies);
+
+void BM_SysHSwing(benchmark::State& state, DynamicsPath path, StepperKind stepper) {
+  Scenario sc = toe_off();
+  sc.stepper = stepper;
+  const SwingSystem sys = swing_system(sys_h(), sc.gravity, path);
+  SimWorkspace ws;
+  SimResult result;
+  simulate(sys, sc, ws, result);  // warm: buffers reach their size
+  for (auto _ : state) {
+    simulate(sys, sc, ws, result);
+    benchmark::DoNotOptimize(result.final_state);
+  }
+  state.counters["rhs_per_swing"] = static_cast<double>(result.rhs_evaluations);
+  state.counters["steps_per_swing"] = static_cast<double>(result.steps);
+  state.counters["events"] = static_cast<double>(result.events.size());
+}
+BENCHMARK_CAPTURE(BM_SysHSwing, coefficients, DynamicsPath::coefficients, StepperKind::dopri5)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SysHSwing, bodies, DynamicsPath::bodies, StepperKind::dopri5)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SysHSwing, bodies_bulirsch_stoer, DynamicsPath::bodies,
+                  StepperKind::bulirsch_stoer)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace limbmatch
