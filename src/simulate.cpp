@@ -232,10 +232,12 @@ class Driver {
     }
   }
 
-  void stop(SimStatus status, std::string message) {
+  // Assigned into the result's existing buffer: a reused result does not
+  // allocate for the common messages.
+  void stop(SimStatus status, std::string_view message) {
     stopped_ = true;
     res_.status = status;
-    res_.message = std::move(message);
+    res_.message.assign(message);
   }
 
   void record(EventKind kind, int surface, const State& before, bool locked_before,
@@ -457,6 +459,10 @@ void Driver<Dense>::run() {
   buf_.g1.resize(static_cast<std::size_t>(guard_count()));
   buf_.gd1.resize(static_cast<std::size_t>(guard_count()));
 
+  if (sys_.gravity != sc_.gravity) {
+    stop(SimStatus::invalid_initial_state,
+         "the swing system was built for another gravity than the scenario's");
+  }
   if (sc_.knee_lock && s0.knee() < 0.0) {
     stop(SimStatus::invalid_initial_state, "the knee starts hyperextended with the lock on");
   }

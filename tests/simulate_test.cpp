@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include <boost/math/special_functions/ellint_1.hpp>
 #include <gtest/gtest.h>
@@ -425,6 +427,52 @@ TEST(Simulate, AReusedWorkspaceGivesIdenticalResults) {
   }
   for (std::size_t i = 0; i < first.events.size(); ++i)
     EXPECT_EQ(first.events[i].t, again.events[i].t);
+}
+
+}  // namespace
+}  // namespace limbmatch
+
+// Every heap allocation of this test program is counted, so that a repeated
+// simulation on a warm workspace can be shown to allocate nothing.
+namespace {
+std::size_t g_allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+// Not inlined, so that GCC does not pair the replaced new with free().
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace limbmatch {
+namespace {
+
+// The default stepper. (Odeint 1.74's Bulirsch-Stoer allocates two small
+// vectors inside every step attempt: outside limbmatch's control.)
+TEST(Simulate, AWarmWorkspaceDoesNotAllocate) {
+  for (const auto path : {DynamicsPath::coefficients, DynamicsPath::bodies}) {
+    const Scenario sc = toe_off(0.5);
+    const SwingSystem sys = swing_system(test::sys_h(), sc.gravity, path);
+    SimWorkspace ws;
+    SimResult r;
+    simulate(sys, sc, ws, r);
+    const std::size_t before = g_allocations;
+    simulate(sys, sc, ws, r);
+    EXPECT_EQ(g_allocations - before, 0u);
+    EXPECT_EQ(r.status, SimStatus::completed);
+    EXPECT_GE(r.events.size(), 3u);
+  }
+}
+
+TEST(Simulate, GravityOfSystemAndScenarioMustAgree) {
+  const SwingSystem sys = swing_system(test::sys_h(), 9.8, DynamicsPath::bodies);
+  SimWorkspace ws;
+  SimResult r;
+  simulate(sys, toe_off(), ws, r);  // the scenario says 9.81
+  EXPECT_EQ(r.status, SimStatus::invalid_initial_state);
 }
 
 }  // namespace

@@ -5,8 +5,9 @@
 //
 // For repeated runs (parallel verification): build one SwingSystem, share it
 // read-only, give each worker its own SimWorkspace and SimResult; after the
-// first run nothing in the integration loop allocates, and the result does not
-// depend on which worker ran it.
+// first run nothing in the integration loop allocates (with the default
+// dopri5 stepper; Odeint's Bulirsch-Stoer allocates two small vectors per step
+// attempt inside Boost), and the result does not depend on which worker ran it.
 #pragma once
 
 #include <memory>
