@@ -81,7 +81,7 @@ std::vector<std::size_t> gridded_vars(const DesignLink& link, const MatchSpec& m
       out.push_back(2 * i);
       out.push_back(2 * i + 1);
     } else if (!(match.level == MatchLevel::full && i + 1 == n)) {
-      out.push_back(2 * i + 1);
+      out.push_back(o.solve == SolveFor::positions ? 2 * i : 2 * i + 1);
     }
   }
   return out;
@@ -451,6 +451,102 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
   plan.degenerate = degenerate.load();
 }
 
+
+// Two masses m0, m1 with given S and J: their positions in closed form.
+// With M = m0 + m1, the centre r = S / M and the separation delta,
+// J = M r^2 + (m0 m1 / M) delta^2; root 0 puts the second mass distal
+// (delta >= 0), root 1 proximal. Returns the number of roots written (0-2);
+// sets `degenerate` when a mass is zero (its position is then free).
+int solve_positions(const DesignLink& link, double S, double J, LinkVars& x,
+                    std::array<LinkVars, 2>& out, bool& degenerate) {
+  const double m0 = x[0], m1 = x[2], M = m0 + m1;
+  if (m0 == 0.0 || m1 == 0.0) {
+    degenerate = true;
+    return 0;
+  }
+  const double L = link.length;
+  double d2 = (J - S * S / M) * M / (m0 * m1);
+  // A separation that is zero up to round-off is zero (one root).
+  if (d2 < 0.0 && d2 > -kTieTolerance * L * L) d2 = 0.0;
+  if (d2 < 0.0) return 0;
+  const double delta = std::sqrt(d2), centre = S / M;
+  int n = 0;
+  for (double dl : {delta, -delta}) {
+    if (n == 1 && delta == 0.0) break;
+    LinkVars y = x;
+    const double r0 = centre - (m1 / M) * dl, r1 = centre + (m0 / M) * dl;
+    y[1] = r0;
+    y[3] = link.free[1].anchor == PositionAnchor::previous ? r1 - r0 : r1;
+    out[n++] = y;
+  }
+  return n;
+}
+
+void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh_vars,
+                    const std::vector<GridAxis>& thigh_axes,
+                    const std::vector<std::size_t>& shank_vars,
+                    const std::vector<GridAxis>& shank_axes) {
+  const DesignSpace& sp = plan.space;
+  const Coefficients& t = plan.target;
+  const bool full = plan.match.level == MatchLevel::full;
+  const double l1 = sp.thigh.length;
+  const LinkMoments f1 = moments(sp.thigh.fixed), f2 = moments(sp.shank.fixed);
+  std::atomic<std::uint64_t> degenerate{0};
+  plan.shank_grid *= 2;  // two roots per mass tuple
+  const double M2 = t.s - f2.mass, M1 = t.k - t.s - f1.mass;
+  auto solved = [&](const DesignLink& link, std::uint64_t idx, LinkVars x, double S, double J,
+                    auto&& emit) {
+    std::array<LinkVars, 2> roots;
+    bool deg = false;
+    const int n = solve_positions(link, S, J, x, roots, deg);
+    if (deg) ++degenerate;
+    double r[kMaxFreePerLink];
+    for (int k = 0; k < n; ++k)
+      if (masses_ok(link, roots[k]) && positions_ok(link, roots[k].data(), r))
+        emit(2 * idx + static_cast<std::uint64_t>(k), roots[k]);
+  };
+  build_rows<LinkCandidate, double>(
+      shank_vars, shank_axes,
+      [&](std::uint64_t idx, LinkVars x, std::vector<LinkCandidate>& out) {
+        if (full) x[2] = M2 - x[0];
+        solved(sp.shank, idx, x, t.d - f2.first, t.a - f2.second,
+               [&](std::uint64_t i, const LinkVars& y) {
+                 LinkCandidate c;
+                 c.index = i;
+                 c.x0 = y;
+                 c.mass0 = link_moments(sp.shank, y.data()).mass;
+                 out.push_back(c);
+               });
+      },
+      [](const LinkCandidate& c) { return c.mass0; }, &plan.shank, plan.shank_m2);
+  build_rows<ThighRow, Range>(
+      thigh_vars, thigh_axes,
+      [&](std::uint64_t idx, LinkVars x, std::vector<ThighRow>& out) {
+        if (full) {
+          x[2] = M1 - x[0];
+          solved(sp.thigh, idx, x, t.e - t.s * l1 - f1.first, t.f - t.s * l1 * l1 - f1.second,
+                 [&](std::uint64_t i, const LinkVars& y) {
+                   ThighRow row;
+                   row.link.index = i;
+                   row.link.x0 = y;
+                   out.push_back(row);
+                 });
+          return;
+        }
+        if (!masses_ok(sp.thigh, x)) return;
+        if (x[0] == 0.0 || x[2] == 0.0) {
+          ++degenerate;
+          return;
+        }
+        ThighRow row;  // positions solved per pair
+        row.link.index = idx;
+        row.link.x0 = x;
+        out.push_back(row);
+      },
+      [](const ThighRow& r) { return r.m2; }, &plan.thigh, plan.thigh_m2);
+  plan.degenerate = degenerate.load();
+}
+
 }  // namespace
 
 std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
@@ -481,6 +577,9 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
   if (options.method == SearchMethod::grid) {
     plan.rule = PairRule::residual;
     plan_grid(plan, ta, sa);
+  } else if (options.solve == SolveFor::positions) {
+    plan.rule = match.level == MatchLevel::full ? PairRule::always : PairRule::positions;
+    plan_positions(plan, tv, ta, sv, sa);
   } else {
     plan.rule = match.level == MatchLevel::full      ? PairRule::always
                 : match.level == MatchLevel::similar ? PairRule::lambda_interval
@@ -508,6 +607,25 @@ std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, st
       x1[2 * n1 + v] = s.x1[v];
     }
     for (const ThighRow& t : plan.thigh) {
+      if (plan.rule == PairRule::positions) {
+        const LinkMoments f1 = moments(sp.thigh.fixed);
+        LinkVars x = t.link.x0;
+        std::array<LinkVars, 2> roots;
+        bool deg = false;
+        const double S = plan.target.e - s.mass0 * l1 - f1.first;
+        const double J = plan.target.f - s.mass0 * l1 * l1 - f1.second;
+        const int n = solve_positions(sp.thigh, S, J, x, roots, deg);
+        double r[kMaxFreePerLink];
+        for (int k = 0; k < n; ++k) {
+          if (!positions_ok(sp.thigh, roots[k].data(), r)) continue;
+          for (std::size_t v = 0; v < 2 * n1; ++v) x0[v] = roots[k][v];
+          view.index = (2 * t.link.index + static_cast<std::uint64_t>(k)) * plan.shank_grid + s.index;
+          view.lambda = s.lambda;
+          ++found;
+          visit(view);
+        }
+        continue;
+      }
       Range lam = s.lambda;
       switch (plan.rule) {
         case PairRule::m2_interval: {
@@ -519,6 +637,7 @@ std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, st
           }
           break;
         }
+        case PairRule::positions:  // handled above
         case PairRule::always:
           for (std::size_t v = 0; v < 2 * n1; ++v) x0[v] = t.link.x0[v];
           break;

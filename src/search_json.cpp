@@ -141,9 +141,6 @@ SearchOptions parse_options(const Json* j, const std::string& path, Diagnostics&
   r.require("max_points", o.max_points > 0.0, "must be > 0");
   o.sample = static_cast<std::size_t>(std::max(0LL, sample));
   o.threads = static_cast<int>(std::clamp(threads, 0LL, 4096LL));
-  r.require("solve", o.solve == SolveFor::masses || o.method == SearchMethod::grid,
-            "solve = \"positions\" (grid the masses, solve the positions) is not available in "
-            "this version; use \"masses\" or method \"grid\"");
   r.finish();
   return o;
 }
@@ -297,6 +294,9 @@ void check_supported(const SearchJob& job, Diagnostics& diag) {
       diag.add(key, "method \"grid\" needs 1 to " + std::to_string(kMaxFreePerLink) +
                         " free masses on each link (got " + std::to_string(n) + ")");
   }
+  if (o.method == SearchMethod::eliminate && o.solve == SolveFor::positions &&
+      job.match.level == MatchLevel::similar)
+    diag.add("search.solve", "the similar level is searched with solve = \"masses\" only");
   if (o.method == SearchMethod::grid && job.match.level == MatchLevel::similar)
     diag.add("search.method", "the similar level is searched by method \"eliminate\" only");
 }

@@ -135,6 +135,69 @@ inline std::vector<Tuple> brute_force_grid(const DesignSpace& s, const Coefficie
   return out;
 }
 
+// A found design as grid indices of its masses and its positions rounded to
+// 1e-9 m (positions are solved, not gridded, with solve = positions).
+using MassDesign = std::array<long, 8>;
+
+inline MassDesign mass_design(const DesignSpace& s, const DesignVector& x, double mass_step) {
+  MassDesign t{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    t[2 * i] = grid_index(x[2 * i], free_mass(s, i).mass, mass_step);
+    t[2 * i + 1] = std::lround(x[2 * i + 1] * 1e9);
+  }
+  return t;
+}
+
+// Eliminate with solve = positions: every mass tuple on the grid (full: the
+// second mass of each link is M - m0), and for each link every real root r0 of
+// m0 r0^2 + m1 ((S - m0 r0) / m1)^2 = J, the second mass at (S - m0 r0) / m1;
+// kept when admissible() and coefficients(realize()) match to 1e-9.
+inline std::vector<MassDesign> brute_force_positions(const DesignSpace& s,
+                                                     const Coefficients& target, MatchLevel level,
+                                                     double mass_step) {
+  std::array<std::vector<double>, 4> v;
+  for (std::size_t i = 0; i < 4; ++i) v[i] = grid_values(free_mass(s, i).mass, mass_step);
+  const bool full = level == MatchLevel::full;
+  auto link_roots = [&](const DesignLink& link, double m0, double m1, double S, double J) {
+    std::vector<std::array<double, 2>> out;  // (r0, r1)
+    // (m0 + m0^2 / m1) r0^2 - (2 m0 S / m1) r0 + (S^2 / m1 - J) = 0
+    const double A = m0 + m0 * m0 / m1, B = -2.0 * m0 * S / m1, C = S * S / m1 - J;
+    double disc = B * B - 4 * A * C;
+    if (disc < 0 && disc > -1e-9 * B * B) disc = 0;
+    if (disc < 0) return out;
+    for (double sign : {1.0, -1.0}) {
+      const double r0 = (-B + sign * std::sqrt(disc)) / (2 * A);
+      out.push_back({r0, (S - m0 * r0) / m1});
+      if (disc == 0) break;
+    }
+    (void)link;
+    return out;
+  };
+  std::vector<MassDesign> found;
+  const LinkMoments f1 = moments(s.thigh.fixed), f2 = moments(s.shank.fixed);
+  const double l1 = s.thigh.length;
+  for (double a : v[0])
+    for (double b : full ? std::vector<double>{target.k - target.s - f1.mass - a} : v[1])
+      for (double c : v[2])
+        for (double d : full ? std::vector<double>{target.s - f2.mass - c} : v[3]) {
+          if (a == 0 || b == 0 || c == 0 || d == 0) continue;  // a massless point is anywhere
+          const double M2 = f2.mass + c + d;
+          for (const auto& sh : link_roots(s.shank, c, d, target.d - f2.first, target.a - f2.second))
+            for (const auto& th : link_roots(s.thigh, a, b, target.e - M2 * l1 - f1.first,
+                                             target.f - M2 * l1 * l1 - f1.second)) {
+              const auto var = [](const FreeMass& fm, double r0, double r1) {
+                return fm.anchor == PositionAnchor::previous ? r1 - r0 : r1;
+              };
+              DesignVector x = {a, th[0], b, var(s.thigh.free[1], th[0], th[1]),
+                                c, sh[0], d, var(s.shank.free[1], sh[0], sh[1])};
+              if (!admissible(s, x, kTieTolerance)) continue;
+              if (max_relative_residual(coefficients(realize(s, x)), target, level) < 1e-9)
+                found.push_back(mass_design(s, x, mass_step));
+            }
+        }
+  return found;
+}
+
 // The grid tuple of a found design (eliminate: masses left at 0).
 inline Tuple tuple_of(const DesignSpace& s, const DesignVector& x, bool with_masses,
                       double mass_step, double position_step) {

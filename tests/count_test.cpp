@@ -52,7 +52,10 @@ TEST(Count, EqualsSearchForEveryLevelAndMethod) {
   grid.options.method = SearchMethod::grid;
   grid.options.mass_step = 0.25;
   grid.options.tolerance = 0.01;
-  for (const SearchJob* job : {&kin, &full, &similar, &grid}) {
+  SearchJob positions = load_job("problems/sys_h_kinematic.json");
+  positions.options.solve = SolveFor::positions;
+  positions.options.mass_step = 0.1;
+  for (const SearchJob* job : {&kin, &full, &similar, &grid, &positions}) {
     const CountResult c = count_solutions(job->space, job->target, job->match, job->options);
     const SearchSummary s = search(job->space, job->target, job->match, job->options, {});
     EXPECT_GT(c.solutions, 0u);

@@ -121,6 +121,34 @@ TEST(Eliminate, FullOnGridSubsetMatchesBruteForce) {
   EXPECT_EQ(sorted(on_grid), sorted(brute));
 }
 
+void expect_positions_match_brute_force(MatchLevel level, double mass_step) {
+  SearchJob job = load_job(level == MatchLevel::full ? "problems/sys_h_full.json"
+                                                     : "problems/sys_h_kinematic.json");
+  job.options.solve = SolveFor::positions;
+  job.options.mass_step = mass_step;
+  const EnumerationPlan plan = plan_enumeration(job.space, job.target, job.match, job.options);
+  std::vector<test::MassDesign> found;
+  for (const auto& f : all_solutions(plan)) {
+    found.push_back(test::mass_design(job.space, f.x, mass_step));
+    // 1e-12: closed-form roots; a square root loses at most half the digits
+    // of a near-zero discriminant, which the grid does not produce here.
+    EXPECT_LT(max_relative_residual(coefficients(realize(job.space, f.x)), job.target, level),
+              1e-12);
+  }
+  auto brute = test::brute_force_positions(job.space, job.target, level, mass_step);
+  std::sort(found.begin(), found.end());
+  std::sort(brute.begin(), brute.end());
+  EXPECT_GT(brute.size(), 10u);
+  EXPECT_EQ(found, brute);
+}
+
+TEST(Eliminate, SolvePositionsKinematicMatchesBruteForce) {
+  expect_positions_match_brute_force(MatchLevel::kinematic, 0.25);
+}
+TEST(Eliminate, SolvePositionsFullMatchesBruteForce) {
+  expect_positions_match_brute_force(MatchLevel::full, 0.05);
+}
+
 SearchJob small_grid_job(MatchLevel level) {
   SearchJob job = load_job("problems/sys_h_kinematic.json");
   job.match.level = level;
@@ -206,6 +234,10 @@ TEST(Search, SameResultOnOneAndTwoThreads) {
   similar.options.position_step = 0.02;
   jobs.push_back(similar);
   jobs.push_back(small_grid_job(MatchLevel::kinematic));
+  SearchJob positions = load_job("problems/sys_h_kinematic.json");
+  positions.options.solve = SolveFor::positions;
+  positions.options.mass_step = 0.1;
+  jobs.push_back(positions);
   for (SearchJob job : jobs) {
     job.options.sample = 50;
     job.options.threads = 1;

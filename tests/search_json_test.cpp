@@ -129,7 +129,8 @@ TEST(SearchJson, UnreachableTargetNamesCoefficientAndInterval) {
 TEST(SearchJson, UnsupportedCombinationsAreSaid) {
   Json doc = base_job();
   doc["search"]["solve"] = "positions";
-  EXPECT_TRUE(has_problem(doc, "search.solve", "not available")) << dump_problems(doc);
+  doc["match"] = "similar";
+  EXPECT_TRUE(has_problem(doc, "search.solve", "masses")) << dump_problems(doc);
   doc = base_job();
   doc.erase("objectives");
   doc["design"]["thigh"]["free"].push_back({{"mass", {0, 1}}, {"position", {0, 0.5}}});

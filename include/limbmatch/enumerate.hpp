@@ -35,9 +35,10 @@ struct GridAxis {
 // when it lies on the grid within 1e-9 steps).
 GridAxis grid_axis(Range r, double step);
 
-// Number of grid values of the link's gridded variables (eliminate: its
-// position variables, for full with two free masses all but the last one;
-// grid: all of its variables). Saturates at UINT64_MAX.
+// Number of grid values of the link's gridded variables (eliminate with
+// solve = masses: its position variables, for full all but the last one;
+// solve = positions: its masses, for full all but the last one; grid: all of
+// its variables). Saturates at UINT64_MAX.
 std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
                              const SearchOptions& options);
 
@@ -69,6 +70,8 @@ enum class PairRule {
   always,           // eliminate, full: the links are independent
   lambda_interval,  // eliminate, similar: the thigh's and shank's lambda intervals meet
   residual,         // grid: the pair's max relative residual is within the tolerance
+  positions,        // eliminate, kinematic, solve = positions: the thigh's positions are
+                    // solved for the shank's M2, pair by pair
 };
 
 // Everything an enumeration needs, built once (in parallel) and then shared
@@ -98,7 +101,8 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
 // One solution, valid during the visit: the design x(lambda) = x0 + lambda x1
 // over the admissible interval `lambda` ([1, 1] unless similar).
 struct SolutionView {
-  std::uint64_t index = 0;  // thigh index * shank_grid + shank index
+  std::uint64_t index = 0;  // thigh index * shank_grid + shank index (solve = positions:
+                            // link index = 2 x mass-grid index + root)
   const DesignVector* x0 = nullptr;
   const DesignVector* x1 = nullptr;
   Range lambda{1.0, 1.0};

@@ -21,7 +21,7 @@ enum class SearchMethod {
 
 enum class SolveFor {
   masses,     // eliminate: grid the position variables, solve the masses
-  positions,  // eliminate: grid the masses, solve the positions (not available yet)
+  positions,  // eliminate: grid the masses, solve the positions (closed form)
 };
 
 std::string to_string(SearchMethod m);
