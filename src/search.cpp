@@ -217,4 +217,26 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
   return out;
 }
 
+std::vector<KeptDesign> refinement_starts(const DesignSpace& space, const SearchSummary& summary,
+                                          std::size_t which, std::size_t n) {
+  const ObjectiveBest& best = summary.best.at(which);
+  std::vector<std::pair<double, KeptDesign>> all;
+  auto add = [&](const KeptDesign& d) {
+    all.push_back({objective_value(space, best.objective, d.x), d});
+  };
+  if (best.found) add(best.design);
+  for (const auto& d : summary.pareto) add(d);
+  for (const auto& d : summary.sample) add(d);
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : earlier(a.second, b.second);
+  });
+  std::vector<KeptDesign> out;
+  for (const auto& [v, d] : all) {
+    if (out.size() == n) break;
+    if (std::none_of(out.begin(), out.end(), [&](const KeptDesign& o) { return o.index == d.index; }))
+      out.push_back(d);
+  }
+  return out;
+}
+
 }  // namespace limbmatch

@@ -400,6 +400,32 @@ Json design_json(const DesignSpace& space, const Coefficients& target, const Mat
   return j;
 }
 
+Json refine_report_json(const DesignSpace& space, const RefineReport& r) {
+  Json j;
+  j["solver"] = to_string(r.solver);
+  j["status"] = to_string(r.status);
+  j["message"] = r.message;
+  j["iterations"] = r.iterations;
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["objective"] = r.objective;
+  j["max_residual"] = r.max_residual;
+  j["max_violation"] = r.max_violation;
+  j["lambda"] = r.lambda;
+  Json vars = Json::object();
+  std::size_t i = 0;
+  for (const DesignLink* link : {&space.thigh, &space.shank})
+    for (const FreeMass& fm : link->free) {
+      if (i + 1 < r.x.size()) {
+        vars[fm.name] = r.x[i];
+        vars[position_variable_name(fm)] = r.x[i + 1];
+      }
+      i += 2;
+    }
+  j["variables"] = vars;
+  return j;
+}
+
 Json search_summary_json(const DesignSpace& space, const Coefficients& target,
                          const MatchSpec& match, const SearchSummary& s) {
   Json j;

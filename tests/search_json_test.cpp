@@ -189,3 +189,32 @@ TEST(SearchCli, BadJobAndTooLargeGridExitTwo) {
 
 }  // namespace
 }  // namespace limbmatch
+
+namespace limbmatch {
+namespace {
+
+// With refinement enabled, every objective gets a solve per start and solver,
+// each at least as good as the grid's best (the start is feasible) and
+// satisfying the equalities to the refinement's acceptance tolerance.
+TEST(SearchCli, RefinesFromTheBestGridDesigns) {
+  Json doc = base_job();
+  doc["objectives"] = {"min_mass", "max_ratio"};
+  doc["refine"] = {{"enabled", true}, {"solvers", {"nlopt_slsqp", "ipopt"}}, {"starts", 2}};
+  const auto r = test::run_cli("search " + test::write_temp("refine_job.json", doc.dump()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_EQ(j["refine"].size(), 2u);
+  for (const auto& o : j["refine"]) {
+    ASSERT_EQ(o["solves"].size(), 4u);
+    const double grid = o["grid_best"].get<double>();
+    for (const auto& s : o["solves"]) {
+      EXPECT_EQ(s["status"], "converged") << s.dump();
+      // 1e-9: the refinement's acceptance tolerance (relative, per coefficient).
+      EXPECT_LT(s["max_residual"].get<double>(), 1e-9);
+      EXPECT_LE(s["objective"].get<double>(), grid + 1e-9 * std::abs(grid));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace limbmatch

@@ -84,4 +84,10 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
                      const SearchOptions& options, const std::vector<Objective>& objectives,
                      ProgressCallback* progress = nullptr);
 
+// Up to `n` distinct kept designs (best, Pareto set, sample) ranked by the
+// summary's objective `which` (ties by index): the starts of a multi-start
+// refinement.
+std::vector<KeptDesign> refinement_starts(const DesignSpace& space, const SearchSummary& summary,
+                                          std::size_t which, std::size_t n);
+
 }  // namespace limbmatch

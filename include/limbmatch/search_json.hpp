@@ -40,6 +40,11 @@ std::string position_variable_name(const FreeMass& fm);
 Json design_json(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                  const KeptDesign& design);
 
+// One refinement solve: solver, status, message, iterations, evaluations,
+// time, objective, residual, violation, lambda and the refined design's
+// variables by name.
+Json refine_report_json(const DesignSpace& space, const RefineReport& report);
+
 Json search_summary_json(const DesignSpace& space, const Coefficients& target,
                          const MatchSpec& match, const SearchSummary& summary);
 

@@ -1,5 +1,6 @@
 // `limbmatch search JOB.json [--threads N] [--force]`: enumerate a design
-// job's design space and print the search summary as JSON. Progress goes to
+// job's design space and print the search summary as JSON, with the
+// multi-start refinement of every objective when the job enables it. Progress goes to
 // stderr, and only when stderr is a terminal.
 #include <cstdio>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "limbmatch/refine.hpp"
 #include "limbmatch/search_json.hpp"
 
 namespace limbmatch::cli {
@@ -48,7 +50,28 @@ void add_search(CLI::App& app, Action& action) {
         };
       const SearchSummary s =
           search(job.space, job.target, job.match, job.options, job.objectives, &progress);
-      std::cout << search_summary_json(job.space, job.target, job.match, s).dump(2) << '\n';
+      Json out = search_summary_json(job.space, job.target, job.match, s);
+      if (job.refine_enabled) {
+        // Multi-start refinement of each objective from its best kept designs.
+        out["refine"] = Json::array();
+        for (std::size_t i = 0; i < s.best.size(); ++i) {
+          Json o;
+          o["objective"] = s.best[i].objective.name();
+          o["grid_best"] = s.best[i].found ? Json(s.best[i].value) : Json();
+          o["solves"] = Json::array();
+          for (const KeptDesign& start :
+               refinement_starts(job.space, s, i, job.refine.starts))
+            for (Solver solver : job.refine.solvers) {
+              Json r = refine_report_json(
+                  job.space, refine(job.space, job.target, job.match, s.best[i].objective,
+                                    start.x, solver, job.refine));
+              r["start_index"] = start.index;
+              o["solves"].push_back(r);
+            }
+          out["refine"].push_back(o);
+        }
+      }
+      std::cout << out.dump(2) << '\n';
       return 0;
     };
   });
