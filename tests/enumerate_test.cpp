@@ -9,6 +9,7 @@
 #include "limbmatch/enumerate.hpp"
 #include "limbmatch/search.hpp"
 #include "limbmatch/search_json.hpp"
+#include "limbmatch/simulate.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {
@@ -297,6 +298,51 @@ TEST(Search, ParetoSetIsNonDominated) {
       dominated |= p.total_mass <= q.total_mass && p.mass_ratio >= q.mass_ratio;
     EXPECT_TRUE(dominated);
   }
+}
+
+// The lightest similar design with fixed parts has lambda < 1 and, simulated
+// from its own bodies, swings like the reference through knee lock and a wall
+// impact: every term of the hybrid swing is homogeneous in a, b, d, e, f.
+TEST(Search, LightestSimilarDesignSwingsLikeTheReference) {
+  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  job.space = with_fixed_parts(job.space);
+  job.match = {MatchLevel::similar, {0.3, 1.0}};
+  const SearchSummary s =
+      search(job.space, job.target, job.match, job.options, {{ObjectiveKind::min_mass, {}}});
+  ASSERT_TRUE(s.best[0].found);
+  const KeptDesign& d = s.best[0].design;
+  EXPECT_LT(d.lambda, 0.9);
+  const Limb design = realize(job.space, d.x);
+  EXPECT_LT(max_relative_residual(coefficients(design), job.target, MatchLevel::similar, d.lambda),
+            1e-12);
+
+  Scenario sc;
+  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
+  sc.duration = 1.5;
+  sc.knee_lock = true;
+  sc.surfaces.push_back(make_wall(0.3, 0.0, KneeImpact::rigid));
+  sc.tolerance = {1e-12, 1e-12};
+  const SimResult ref = simulate(test::sys_h(), sc, DynamicsPath::bodies);
+  const SimResult sim = simulate(design, sc, DynamicsPath::bodies);
+  ASSERT_EQ(ref.status, sim.status);
+  ASSERT_EQ(ref.events.size(), sim.events.size());
+  bool locked = false, contact = false;
+  for (std::size_t i = 0; i < ref.events.size(); ++i) {
+    EXPECT_EQ(ref.events[i].kind, sim.events[i].kind);
+    // 1e-8: event times located to 1e-12 s on integrations at 1e-12 tolerance.
+    EXPECT_NEAR(ref.events[i].t, sim.events[i].t, 1e-8);
+    locked |= ref.events[i].kind == EventKind::knee_lock;
+    contact |= ref.events[i].kind == EventKind::contact;
+  }
+  EXPECT_TRUE(locked);
+  EXPECT_TRUE(contact);
+  ASSERT_EQ(ref.samples.size(), sim.samples.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < ref.samples.size(); ++i) {
+    worst = std::max(worst, std::abs(ref.samples[i].state.theta1 - sim.samples[i].state.theta1));
+    worst = std::max(worst, std::abs(ref.samples[i].state.phi - sim.samples[i].state.phi));
+  }
+  EXPECT_LT(worst, 1e-8);  // the specification's bound on angles [rad]
 }
 
 }  // namespace
