@@ -225,9 +225,10 @@ TEST(Simulate, ContactTimeMatchesTheEllipticIntegral) {
       EXPECT_NEAR(r.events[0].energy_lost(), 0.0, 1e-12);
       const Event& c = r.events[1];
       EXPECT_EQ(c.kind, EventKind::contact);
-      // Integration at 1e-10 over ~0.5 s moves the angle by ~1e-10 rad; at
-      // ~1 rad/s that is ~1e-10 s; location adds 1e-12 s.
-      EXPECT_NEAR(c.t, t_exact, 2e-9);
+      // Location is 1e-12 s on the interpolant, whose own error at tolerance
+      // 1e-10 is ~1e-11 s (DEPENDENCIES.md); measured: 3e-12 s (dopri5),
+      // 5e-14 s (Bulirsch-Stoer).
+      EXPECT_NEAR(c.t, t_exact, 2e-11);
       EXPECT_NEAR(r.end_time, c.t, 0.0);
     }
   }
