@@ -1,1 +1,5 @@
 # Benchmarks of the jobs layer (limbmatch_benchmark(NAME) builds benchmarks/NAME.cpp).
+# The cases benchmarks/run measures beside its Python comparators.
+limbmatch_benchmark(swing_scaling_bench)
+limbmatch_benchmark(search_scaling_bench)
+target_compile_definitions(search_scaling_bench PRIVATE LIMBMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,856 @@
+"""benchmarks/run: build in Release, run the micro-benchmarks, the paired
+comparisons with the Python comparators, the answer checks, the scaling
+measurements and the end-to-end case; write benchmarks/results.json,
+benchmarks/results.md and benchmarks/plots/*.png.
+
+Every figure is a median over repeats with its min-max; every ratio is taken
+pair by pair (limbmatch and the comparator run back to back in one round) and
+summarised the same way. Run with /usr/bin/python3 (Debian's numpy, scipy,
+matplotlib).
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+BENCH = HERE.parent
+REPO = BENCH.parent
+PY = "/usr/bin/python3"
+JOBS = HERE / "jobs"
+
+WANTED_TARGETS = ["limbmatch", "dynamics_bench", "refine_bench", "simulate_bench",
+                  "enumerate_bench", "swing_scaling_bench", "search_scaling_bench"]
+
+# Answer checks (each tolerance with its reason).
+# Final swing state against the tight (1e-13) reference, every component: a
+# 1e-10 local tolerance over a few hundred steps leaves ~1e-9; 1e-8 rad is
+# limbmatch's own verification threshold for angles.
+SWING_STATE_TOL = 1e-8
+# Event times: located to 1e-12 on the interpolant, whose own error at 1e-10 is
+# ~1e-11 (DEPENDENCIES.md); 1e-8 s leaves room for the different steppers.
+SWING_EVENT_TOL = 1e-8
+# Refinement optimum, relative (the brief's figure); residuals must be tight.
+REFINE_REL_TOL = 1e-6
+REFINE_RESIDUAL_TOL = 1e-9
+
+
+def log(*a):
+    print("[benchmarks/run]", *a, file=sys.stderr, flush=True)
+
+
+def run(cmd, timeout=None, check=True, **kw):
+    log("$", " ".join(str(c) for c in cmd))
+    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout, **kw)
+    if check and p.returncode != 0:
+        raise RuntimeError(f"{cmd[0]} failed ({p.returncode}):\n{p.stderr[-2000:]}")
+    return p
+
+
+def stats(xs):
+    xs = [x for x in xs if x is not None and math.isfinite(x)]
+    if not xs:
+        return None
+    return {"median": statistics.median(xs), "min": min(xs), "max": max(xs), "n": len(xs)}
+
+
+# ---------------------------------------------------------------- machine
+
+
+def machine_info():
+    info = {"date_utc": datetime.datetime.utcnow().replace(microsecond=0).isoformat() + "Z",
+            "cores": os.cpu_count(), "platform": platform.platform(),
+            "python": platform.python_version(), "load_average_start": os.getloadavg()}
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                info["cpu"] = line.split(":", 1)[1].strip()
+                break
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemTotal"):
+                info["memory_kb"] = int(line.split()[1])
+    except OSError:
+        pass
+    try:
+        info["commit"] = run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"]).stdout.strip()
+        dirty = run(["git", "-C", REPO, "status", "--porcelain", "--untracked-files=no"]).stdout
+        info["tree_modified"] = bool(dirty.strip())
+    except Exception:  # not a git checkout
+        pass
+    try:
+        import numpy
+        import scipy
+        info["numpy"], info["scipy"] = numpy.__version__, scipy.__version__
+    except ImportError:
+        pass
+    return info
+
+
+# ---------------------------------------------------------------- build
+
+
+def build(build_dir, skip):
+    if not skip:
+        run(["cmake", "-S", REPO, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release"])
+    help_text = run(["cmake", "--build", build_dir, "--target", "help"]).stdout
+    present = [t for t in WANTED_TARGETS if re.search(rf"\b{t}\b", help_text)]
+    if not skip:
+        run(["cmake", "--build", build_dir, "-j2", "--target", *present], timeout=3600)
+    return present
+
+
+def bench_path(build_dir, name):
+    return Path(build_dir) / "benchmarks" / name
+
+
+# ---------------------------------------------------------------- Google Benchmark
+
+
+def to_seconds(entry, key="real_time"):
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[entry.get("time_unit", "ns")]
+    return entry[key] * scale
+
+
+def cpu_seconds(entry):
+    """CPU time of the benchmark's main thread (single-threaded cases only)."""
+    return to_seconds(entry, "cpu_time")
+
+
+def gbench(program, filt=None, repetitions=1, out=None, timeout=1800, extra=()):
+    cmd = [program, "--benchmark_format=json", f"--benchmark_repetitions={repetitions}"]
+    if filt:
+        cmd.append(f"--benchmark_filter={filt}")
+    cmd += list(extra)
+    p = run(cmd, timeout=timeout)
+    doc = json.loads(p.stdout)
+    if out:
+        Path(out).write_text(json.dumps(doc, indent=1))
+    return doc
+
+
+def iterations_by_name(doc):
+    """run_name -> list of (seconds, entry) over the repetitions."""
+    out = {}
+    for b in doc.get("benchmarks", []):
+        if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
+            continue
+        out.setdefault(b.get("run_name", b["name"]), []).append((to_seconds(b), b))
+    return out
+
+
+def summarise_micro(docs):
+    rows = []
+    for prog, doc in docs.items():
+        for name, reps in iterations_by_name(doc).items():
+            s = stats([t for t, _ in reps])
+            rows.append({"program": prog, "name": name, "seconds": s,
+                         "counters": {k: v for k, v in reps[-1][1].items()
+                                      if isinstance(v, (int, float)) and k not in (
+                                          "real_time", "cpu_time", "iterations", "repetitions",
+                                          "repetition_index", "threads", "family_index",
+                                          "per_family_instance_index")}})
+    return rows
+
+
+def python_json(args, timeout=3600):
+    p = run([PY, *args], timeout=timeout)
+    return json.loads(p.stdout)
+
+
+# ---------------------------------------------------------------- paired rounds
+
+
+SWING_FILTER = "^BM_SwingSysH/bodies:[01]/dense:0/tol_exp:10/bs:[01]$"
+# Benchmark name -> variant label.
+SWING_VARIANTS = {"bodies:0/dense:0/tol_exp:10/bs:0": "coefficients",
+                  "bodies:1/dense:0/tol_exp:10/bs:0": "bodies",
+                  "bodies:0/dense:0/tol_exp:10/bs:1": "coefficients_bs",
+                  "bodies:1/dense:0/tol_exp:10/bs:1": "bodies_bs"}
+SWING_LABELS = {"coefficients": "coefficient path, Dormand–Prince 5(4)",
+                "bodies": "body path, Dormand–Prince 5(4)",
+                "coefficients_bs": "coefficient path, Bulirsch–Stoer",
+                "bodies_bs": "body path, Bulirsch–Stoer"}
+REFINE_FILTER = "^BM_RefineMinMassSlsqp$"
+COUNT_STEPS = [(5000, 0.005, 3), (2000, 0.002, 1)]  # (um, m, numpy repeats)
+
+
+def paired_rounds(build_dir, rounds, present):
+    swing_prog = bench_path(build_dir, "swing_scaling_bench")
+    refine_prog = bench_path(build_dir, "refine_bench")
+    search_prog = bench_path(build_dir, "search_scaling_bench")
+    count_filter = "^BM_CountKinematic/step_um:(%s)/threads:[12]/real_time$" % "|".join(
+        str(um) for um, _, _ in COUNT_STEPS)
+    out = {"swing": [], "refine": [], "count": []}
+    for r in range(rounds):
+        log(f"paired round {r + 1}/{rounds}")
+        if "swing_scaling_bench" in present:
+            doc = gbench(swing_prog, SWING_FILTER)
+            py = python_json([BENCH / "compare" / "swing_scipy.py", "--repeats", "5"])
+            entry = {"scipy": statistics.median(py["seconds"]),
+                     "scipy_cpu": statistics.median(py["cpu_seconds"]), "scipy_answer": py,
+                     "wall": {}, "cpu": {}, "counters": {}}
+            for name, [(t, e)] in iterations_by_name(doc).items():
+                label = SWING_VARIANTS.get(name.split("/", 1)[1])
+                if label:
+                    entry["wall"][label] = t
+                    entry["cpu"][label] = cpu_seconds(e)
+                    entry["counters"][label] = e
+            out["swing"].append(entry)
+        if "refine_bench" in present:
+            doc = gbench(refine_prog, REFINE_FILTER)
+            [(t, e)] = next(iter(iterations_by_name(doc).values()))
+            py = python_json([BENCH / "compare" / "refine_scipy.py", "--repeats", "20"])
+            out["refine"].append({"nlopt_slsqp": t, "nlopt_slsqp_cpu": cpu_seconds(e), "counters": e,
+                                  "scipy": statistics.median(py["seconds"]),
+                                  "scipy_cpu": statistics.median(py["cpu_seconds"]),
+                                  "scipy_answer": py})
+        if "search_scaling_bench" in present:
+            doc = gbench(search_prog, count_filter)
+            reps = iterations_by_name(doc)
+            entry = {}
+            for um, step, nrep in COUNT_STEPS:
+                job = JOBS / f"sys_h_kinematic_{um // 1000}mm.json"
+                py = python_json([BENCH / "compare" / "count_numpy.py", job, "--step", step,
+                                  "--repeats", nrep])
+                cpp = {th: reps[f"BM_CountKinematic/step_um:{um}/threads:{th}/real_time"][0]
+                       for th in (1, 2)}
+                entry[um] = {"threads1": cpp[1][0], "threads2": cpp[2][0],
+                             "solutions": cpp[2][1]["solutions"],
+                             "solutions_threads1": cpp[1][1]["solutions"],
+                             "numpy": statistics.median(py["seconds"]), "numpy_answer": py}
+            out["count"].append(entry)
+    return out
+
+
+# ---------------------------------------------------------------- memory
+
+
+def max_rss_kb(cmd, timeout=3600):
+    t0 = time.perf_counter()
+    p = run(["/usr/bin/time", "-v", *cmd], timeout=timeout, check=False)
+    wall = time.perf_counter() - t0
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr)
+    return (int(m.group(1)) if m else None), wall, p
+
+
+def memory_scaling(build_dir, present):
+    out = {"count": [], "search": []}
+    if "search_scaling_bench" in present:
+        for um in (20000, 10000, 5000, 4000, 2000, 1000):
+            rss, wall, p = max_rss_kb([bench_path(build_dir, "search_scaling_bench"),
+                                       f"--benchmark_filter=^BM_CountKinematic/step_um:{um}/threads:2/",
+                                       "--benchmark_min_time=0.01", "--benchmark_format=json"])
+            doc = json.loads(p.stdout) if p.returncode == 0 else {}
+            b = (doc.get("benchmarks") or [{}])[0]
+            out["count"].append({"step_um": um, "max_rss_kb": rss, "tuples": b.get("tuples"),
+                                 "solutions": b.get("solutions")})
+    cli = Path(build_dir) / "limbmatch"
+    for mm in (20, 10, 8, 6, 5, 4):
+        job = JOBS / f"sys_h_kinematic_{mm}mm.json"
+        rss, wall, p = max_rss_kb([cli, "search", job, "--threads", "2"])
+        summary = json.loads(p.stdout) if p.returncode == 0 else {}
+        out["search"].append({"step_mm": mm, "max_rss_kb": rss, "wall_seconds": wall,
+                              "tuples": summary.get("points"),
+                              "solutions": summary.get("solutions"), "exit": p.returncode})
+    return out
+
+
+# ---------------------------------------------------------------- end to end
+
+
+def find_seconds(node, prefix=""):
+    """Every numeric field whose key mentions seconds/time, with its JSON path."""
+    found = {}
+    if isinstance(node, dict):
+        for k, v in node.items():
+            path = f"{prefix}.{k}" if prefix else k
+            if isinstance(v, (int, float)) and not isinstance(v, bool) and re.search(
+                    r"second|time|wall|phase", k, re.I):
+                found[path] = v
+            elif isinstance(v, (dict, list)):
+                found.update(find_seconds(v, path))
+    elif isinstance(node, list):
+        for i, v in enumerate(node[:50]):
+            found.update(find_seconds(v, f"{prefix}[{i}]"))
+    return found
+
+
+def end_to_end(build_dir, rounds):
+    cli = Path(build_dir) / "limbmatch"
+    job = REPO / "problems" / "sys_h_kinematic.json"
+    probe = run([cli, "run", "--help"], check=False)
+    if probe.returncode != 0 or "--out" not in probe.stdout:
+        return {"available": False,
+                "reason": "`limbmatch run JOB --out DIR` is not available in this build "
+                          "(`limbmatch run --help` does not describe it)"}
+    walls, phases, last = [], [], None
+    for _ in range(rounds):
+        out_dir = Path(tempfile.mkdtemp(prefix="limbmatch-bench-run-"))
+        try:
+            t0 = time.perf_counter()
+            p = run([cli, "run", job, "--out", out_dir], check=False, timeout=600)
+            walls.append(time.perf_counter() - t0)
+            last = p.returncode
+            res = out_dir / "results.json"
+            if res.exists():
+                phases.append(find_seconds(json.loads(res.read_text())))
+        finally:
+            shutil.rmtree(out_dir, ignore_errors=True)
+    phase_stats = {}
+    for k in (phases[0] if phases else {}):
+        phase_stats[k] = stats([p.get(k) for p in phases])
+    return {"available": True, "exit": last, "wall": stats(walls), "phases": phase_stats}
+
+
+# ---------------------------------------------------------------- analysis
+
+
+def fit_exponent(xs, ys):
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    mx, my = statistics.mean(lx), statistics.mean(ly)
+    sxx = sum((a - mx) ** 2 for a in lx)
+    slope = sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sxx
+    return slope, my - slope * mx
+
+
+def scaling_from_micro(doc):
+    """Per case and thread count: (tuples, median seconds, reps) over grid sizes."""
+    cases = {}
+    for name, reps in iterations_by_name(doc).items():
+        m = re.match(r"(BM_\w+)/step_um:(\d+)/threads:(\d+)", name)
+        if not m:
+            continue
+        case, um, th = m.group(1), int(m.group(2)), int(m.group(3))
+        cases.setdefault(case, {}).setdefault(th, []).append({
+            "step_um": um, "tuples": reps[0][1]["tuples"], "solutions": reps[0][1]["solutions"],
+            "seconds": stats([t for t, _ in reps]), "reps": [t for t, _ in reps]})
+    for case in cases.values():
+        for th in case:
+            case[th].sort(key=lambda r: r["tuples"])
+    return cases
+
+
+def speedup(reps1, reps2):
+    """Ratio of medians, and min-max of the repetition-by-repetition ratios."""
+    pairs = [a / b for a, b in zip(reps1, reps2) if b > 0]
+    return {"median_ratio": statistics.median(reps1) / statistics.median(reps2),
+            "pairs": stats(pairs)}
+
+
+def analyse(micro_docs, rounds, memory, e2e, brute_1mm, tight_py):
+    res = {"checks": [], "figures": {}}
+    checks, fig = res["checks"], res["figures"]
+
+    def check(name, ok, detail):
+        checks.append({"check": name, "passed": bool(ok), "detail": detail})
+
+    # ---- swing
+    if rounds["swing"]:
+        sw = rounds["swing"]
+        fig["swing_scipy_s"] = stats([r["scipy"] for r in sw])
+        fig["swing_scipy_cpu_s"] = stats([r["scipy_cpu"] for r in sw])
+        for label in SWING_LABELS:
+            if all(label in r["wall"] for r in sw):
+                fig[f"swing_{label}_s"] = stats([r["wall"][label] for r in sw])
+                fig[f"swing_{label}_cpu_s"] = stats([r["cpu"][label] for r in sw])
+                fig[f"swing_ratio_{label}"] = stats([r["scipy"] / r["wall"][label] for r in sw])
+                fig[f"swing_ratio_cpu_{label}"] = stats([r["scipy_cpu"] / r["cpu"][label] for r in sw])
+        last = sw[-1]
+        py = last["scipy_answer"]
+        fig["scipy_rhs_evaluations"] = py["rhs_evaluations"]
+        ref = tight_py["final"]
+        comps = ("theta1", "phi", "theta1_rate", "phi_rate")
+        for label, c in last["counters"].items():
+            fig[f"swing_{label}_rhs_evaluations"] = c["rhs_evaluations"]
+            fig[f"swing_{label}_steps"] = c["steps"]
+            dev = max(abs(c["final_" + k] - ref[k]) for k in comps)
+            check(f"swing final state, limbmatch {SWING_LABELS[label]} vs tight reference",
+                  dev <= SWING_STATE_TOL, f"max |difference| {dev:.3g} (tolerance {SWING_STATE_TOL:g})")
+            n = int(c["events"])
+            kinds_ok = n == len(py["events"]) and all(
+                (c[f"event{i}_lock"] == 1.0) == (py["events"][i]["kind"] == "knee_lock")
+                for i in range(min(n, 8)))
+            dt = max([abs(c[f"event{i}_t"] - py["events"][i]["t"]) for i in range(min(n, 8))] or [0])
+            check(f"swing events, limbmatch {SWING_LABELS[label]} vs scipy",
+                  kinds_ok and dt <= SWING_EVENT_TOL,
+                  f"{n} events vs {len(py['events'])}, max |dt| {dt:.3g} s (tolerance {SWING_EVENT_TOL:g})")
+        dev = max(abs(py["final"][k] - ref[k]) for k in comps)
+        check("swing final state, scipy comparator vs tight reference", dev <= SWING_STATE_TOL,
+              f"max |difference| {dev:.3g} (tolerance {SWING_STATE_TOL:g})")
+
+    # micro-benchmarks of the swing program: RHS cost, tight C++ run, throughput
+    sdoc = micro_docs.get("swing_scaling_bench")
+    if sdoc:
+        reps = iterations_by_name(sdoc)
+        for key, name in (("rhs_coefficients_s", "BM_RhsCoefficients"), ("rhs_bodies_s", "BM_RhsBodies")):
+            if name in reps:
+                fig[key] = stats([t for t, _ in reps[name]])
+        tight = next((v for n, v in reps.items() if n.startswith("BM_SwingSysHTight")), None)
+        if tight:
+            c = tight[-1][1]
+            dev = max(abs(c["final_" + k] - tight_py["final"][k]) for k in (
+                "theta1", "phi", "theta1_rate", "phi_rate"))
+            check("tight references agree (limbmatch bodies 1e-13 vs scipy 1e-13)", dev <= 1e-10,
+                  f"max |difference| {dev:.3g} (tolerance 1e-10: both at 1e-13, the reference "
+                  "is good to well below the 1e-8 check)")
+        for th in (1, 2):
+            name = f"BM_VerifiedSwings/threads:{th}/real_time"
+            if name in reps:
+                per = [e["designs"] / t for t, e in reps[name]]
+                fig[f"verified_swings_per_s_threads{th}"] = stats(per)
+                fig[f"verified_swings_reps_threads{th}"] = [t for t, _ in reps[name]]
+                e = reps[name][-1][1]
+                check(f"verified swings on {th} thread(s): every twin verified",
+                      e["verified"] == e["designs"], f"{int(e['verified'])}/{int(e['designs'])}")
+                check(f"verified swings on {th} thread(s): same bits as the serial run",
+                      e["mismatches_vs_serial"] == 0, f"{int(e['mismatches_vs_serial'])} differ")
+        if "verified_swings_reps_threads1" in fig and "verified_swings_reps_threads2" in fig:
+            fig["verified_swings_speedup"] = speedup(fig.pop("verified_swings_reps_threads1"),
+                                                     fig.pop("verified_swings_reps_threads2"))
+        if "rhs_coefficients_s" in fig and "swing_coefficients_rhs_evaluations" in fig:
+            fig["swing_coefficients_bound_s"] = (fig["rhs_coefficients_s"]["median"] *
+                                                 fig["swing_coefficients_rhs_evaluations"])
+        if "rhs_bodies_s" in fig and "swing_bodies_rhs_evaluations" in fig:
+            fig["swing_bodies_bound_s"] = fig["rhs_bodies_s"]["median"] * fig["swing_bodies_rhs_evaluations"]
+
+    # ---- refinement
+    if rounds["refine"]:
+        rf = rounds["refine"]
+        fig["refine_slsqp_s"] = stats([r["nlopt_slsqp"] for r in rf])
+        fig["refine_scipy_s"] = stats([r["scipy"] for r in rf])
+        fig["refine_ratio"] = stats([r["scipy"] / r["nlopt_slsqp"] for r in rf])
+        fig["refine_slsqp_cpu_s"] = stats([r["nlopt_slsqp_cpu"] for r in rf])
+        fig["refine_scipy_cpu_s"] = stats([r["scipy_cpu"] for r in rf])
+        fig["refine_ratio_cpu"] = stats([r["scipy_cpu"] / r["nlopt_slsqp_cpu"] for r in rf])
+        c, py = rf[-1]["counters"], rf[-1]["scipy_answer"]
+        fig["refine_mass_kg"] = {"limbmatch": c["mass_kg"], "scipy": py["mass_kg"]}
+        rel = abs(c["mass_kg"] - py["mass_kg"]) / abs(py["mass_kg"])
+        check("refinement optimum, NLopt SLSQP vs scipy SLSQP", rel <= REFINE_REL_TOL and
+              c["converged"] == 1.0 and py["success"],
+              f"{c['mass_kg']:.12g} kg vs {py['mass_kg']:.12g} kg, relative {rel:.3g} "
+              f"(tolerance {REFINE_REL_TOL:g})")
+        check("refinement residuals", c["residual"] <= REFINE_RESIDUAL_TOL and
+              py["max_residual"] <= REFINE_RESIDUAL_TOL and py["max_violation"] <= 1e-9,
+              f"limbmatch {c['residual']:.3g}, scipy {py['max_residual']:.3g} "
+              f"(violation {py['max_violation']:.3g})")
+    rdoc = micro_docs.get("refine_bench")
+    if rdoc:
+        for name, reps in iterations_by_name(rdoc).items():
+            fig["refine_micro_" + name] = stats([t for t, _ in reps])
+
+    # ---- counting
+    if rounds["count"]:
+        for um, _, _ in COUNT_STEPS:
+            rs = [r[um] for r in rounds["count"]]
+            fig[f"count_{um}um"] = {
+                "threads1_s": stats([r["threads1"] for r in rs]),
+                "threads2_s": stats([r["threads2"] for r in rs]),
+                "numpy_s": stats([r["numpy"] for r in rs]),
+                "ratio_threads1": stats([r["numpy"] / r["threads1"] for r in rs]),
+                "ratio_threads2": stats([r["numpy"] / r["threads2"] for r in rs]),
+                "solutions": rs[-1]["solutions"], "tuples": rs[-1]["numpy_answer"]["tuples"]}
+            same = all(r["solutions"] == r["numpy_answer"]["solutions"] ==
+                       r["solutions_threads1"] for r in rs)
+            check(f"count at {um / 1000:g} mm: limbmatch (1 and 2 threads) = numpy brute force", same,
+                  f"{int(rs[-1]['solutions'])} vs {rs[-1]['numpy_answer']['solutions']}")
+
+    qdoc = micro_docs.get("search_scaling_bench")
+    if qdoc:
+        sc = scaling_from_micro(qdoc)
+        res["scaling"] = sc
+        for case in ("BM_CountKinematic", "BM_SearchKinematic"):
+            if case not in sc:
+                continue
+            for th, rows in sc[case].items():
+                rows_fit = [r for r in rows if r["seconds"]]
+                if len(rows_fit) >= 4:
+                    k, _ = fit_exponent([r["tuples"] for r in rows_fit],
+                                        [r["seconds"]["median"] for r in rows_fit])
+                    fig[f"{case}_exponent_threads{th}"] = k
+            if 1 in sc[case] and 2 in sc[case]:
+                big1, big2 = sc[case][1][-1], sc[case][2][-1]
+                fig[f"{case}_speedup"] = dict(speedup(big1["reps"], big2["reps"]),
+                                              step_um=big1["step_um"])
+                fig[f"{case}_speedups_by_size"] = [
+                    dict(speedup(a["reps"], b["reps"]), step_um=a["step_um"])
+                    for a, b in zip(sc[case][1], sc[case][2])]
+            # every thread count and size gives the same count
+            sols = {}
+            for th, rows in sc[case].items():
+                for r in rows:
+                    sols.setdefault(r["step_um"], set()).add(r["solutions"])
+            check(f"{case}: same solutions on 1 and 2 threads at every size",
+                  all(len(v) == 1 for v in sols.values()), f"{len(sols)} sizes")
+        if "BM_CountKinematic" in sc:
+            one = [r for r in sc["BM_CountKinematic"].get(2, []) if r["step_um"] == 1000]
+            if one:
+                fig["count_1mm_threads2_s"] = one[0]["seconds"]
+                fig["count_1mm_solutions"] = one[0]["solutions"]
+                fig["count_1mm_tuples"] = one[0]["tuples"]
+                if brute_1mm:
+                    fig["count_1mm_numpy_s"] = brute_1mm["seconds"][0]
+                    fig["count_1mm_brute"] = brute_1mm["solutions"]
+                    check("count at 1 mm: limbmatch = numpy brute force over every tuple",
+                          one[0]["solutions"] == brute_1mm["solutions"],
+                          f"{int(one[0]['solutions'])} vs {brute_1mm['solutions']} "
+                          f"({brute_1mm['tuples']:.3g} tuples)")
+        for name, reps in iterations_by_name(qdoc).items():
+            if name.startswith("BM_GridMethodKinematic"):
+                e = reps[0][1]
+                fig.setdefault("grid_method", []).append(
+                    {"name": name, "points": e["points"], "solutions": e["solutions"],
+                     "seconds": stats([t for t, _ in reps])})
+
+    # count via the CLI (search visits every solution) against the counting engine
+    if memory.get("search") and qdoc:
+        sc = res.get("scaling", {})
+        by_step = {r["step_um"]: r["solutions"] for rows in sc.get("BM_CountKinematic", {}).values()
+                   for r in rows}
+        for m in memory["search"]:
+            um = m["step_mm"] * 1000
+            if um in by_step and m["solutions"] is not None:
+                check(f"`limbmatch search` at {m['step_mm']} mm = count_solutions",
+                      m["solutions"] == by_step[um], f"{m['solutions']} vs {int(by_step[um])}")
+    res["memory"] = memory
+    res["end_to_end"] = e2e
+    return res
+
+
+# ---------------------------------------------------------------- plots
+
+
+def plots(res, out_dir):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        log("matplotlib missing: no plots")
+        return []
+    out_dir.mkdir(parents=True, exist_ok=True)
+    made = []
+    sc = res.get("scaling", {})
+    if sc:
+        fig, ax = plt.subplots(figsize=(6.4, 4.4))
+        for case, label in (("BM_CountKinematic", "count (exact, intervals)"),
+                            ("BM_SearchKinematic", "search (visits every solution)")):
+            for th, rows in sorted(sc.get(case, {}).items()):
+                xs = [r["tuples"] for r in rows]
+                ys = [r["seconds"]["median"] for r in rows]
+                lo = [r["seconds"]["median"] - r["seconds"]["min"] for r in rows]
+                hi = [r["seconds"]["max"] - r["seconds"]["median"] for r in rows]
+                k = res["figures"].get(f"{case}_exponent_threads{th}")
+                ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3,
+                            label=f"{label}, {th} thread{'s' if th > 1 else ''}"
+                                  + (f": t ~ N^{k:.2f}" if k is not None else ""))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("position tuples on the grid N")
+        ax.set_ylabel("wall time [s] (median, min-max)")
+        ax.set_title("Sys H kinematic search against grid size")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        p = out_dir / "scaling_time.png"
+        fig.savefig(p, dpi=120)
+        plt.close(fig)
+        made.append(p)
+
+    f = res["figures"]
+    bars = []
+    for key, label in (("BM_CountKinematic_speedup", "count"), ("BM_SearchKinematic_speedup", "search"),
+                       ("verified_swings_speedup", "verified swings")):
+        if key in f:
+            s = f[key]
+            extra = f" ({s['step_um'] / 1000:g} mm)" if "step_um" in s else ""
+            bars.append((label + extra, s["median_ratio"], s["pairs"]))
+    if bars:
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+        xs = range(len(bars))
+        ax.bar(xs, [b[1] for b in bars], color="tab:blue")
+        ax.errorbar(xs, [b[1] for b in bars],
+                    yerr=[[max(0, b[1] - b[2]["min"]) for b in bars],
+                          [max(0, b[2]["max"] - b[1]) for b in bars]], fmt="none", ecolor="k",
+                    capsize=4)
+        ax.axhline(1.8, color="tab:red", ls="--", label="target 1.8x")
+        ax.axhline(2.0, color="grey", ls=":", label="ideal 2x")
+        ax.set_xticks(list(xs))
+        ax.set_xticklabels([b[0] for b in bars], fontsize=8)
+        ax.set_ylabel("speed-up, 1 -> 2 threads")
+        ax.set_title("Thread scaling (ratio of medians; bars: min-max of pairs)")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        p = out_dir / "scaling_threads.png"
+        fig.savefig(p, dpi=120)
+        plt.close(fig)
+        made.append(p)
+
+    mem = res.get("memory", {})
+    if mem.get("count") or mem.get("search"):
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for key, label in (("count", "count_solutions (benchmark process)"),
+                           ("search", "`limbmatch search` (CLI process)")):
+            rows = [r for r in mem.get(key, []) if r.get("max_rss_kb") and r.get("tuples")]
+            if rows:
+                ax.plot([r["tuples"] for r in rows], [r["max_rss_kb"] / 1024 for r in rows],
+                        marker="o", label=label)
+        ax.set_xscale("log")
+        ax.set_xlabel("position tuples on the grid N")
+        ax.set_ylabel("peak RSS [MiB] (/usr/bin/time -v)")
+        ax.set_title("Peak memory against grid size")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        p = out_dir / "scaling_memory.png"
+        fig.savefig(p, dpi=120)
+        plt.close(fig)
+        made.append(p)
+    return made
+
+
+# ---------------------------------------------------------------- report
+
+
+def fmt_t(s):
+    if s is None:
+        return "n/a"
+    x = s["median"] if isinstance(s, dict) else s
+    for unit, k in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6), ("ns", 1e-9)):
+        if x >= k:
+            break
+    if isinstance(s, dict):
+        return f"{s['median'] / k:.3g} {unit} [{s['min'] / k:.3g}–{s['max'] / k:.3g}]"
+    return f"{x / k:.3g} {unit}"
+
+
+def fmt_r(s, suffix="×"):
+    if s is None:
+        return "n/a"
+    return f"{s['median']:.3g}{suffix} [{s['min']:.3g}–{s['max']:.3g}]"
+
+
+def verdict(ok):
+    """'met' / 'missed' for one figure, or for several [(name, ok), ...] one each."""
+    if isinstance(ok, list):
+        return "; ".join(f"{name} {verdict(v)}" for name, v in ok)
+    return "met" if ok else "**missed**"
+
+
+def report_md(info, res, rounds_n, reps, plot_files):
+    f = res["figures"]
+    L = []
+    L.append("# limbmatch benchmark results\n")
+    L.append(f"Machine: {info.get('cpu', '?')}, {info.get('cores')} cores, "
+             f"{info.get('memory_kb', 0) / 1048576:.1f} GiB; {info.get('platform')}; "
+             f"numpy {info.get('numpy')}, scipy {info.get('scipy')}. "
+             f"Date (UTC): {info['date_utc']}. Commit {info.get('commit', '?')}"
+             f"{' (tree modified)' if info.get('tree_modified') else ''}. "
+             f"Load average at start {info['load_average_start'][0]:.2f}, "
+             f"at end {info.get('load_average_end', [float('nan')])[0]:.2f} "
+             "(the machine is shared: read the min–max).\n")
+    L.append(f"Times: median [min–max] over {reps} Google Benchmark repetitions or {rounds_n} "
+             "paired rounds; ratios: comparator ÷ limbmatch, taken pair by pair within one round "
+             "(back-to-back runs), then median [min–max]. Produced by `benchmarks/run`.\n")
+
+    L.append("## Cases and targets\n")
+    L.append("| case | limbmatch | comparator | ratio | target | |")
+    L.append("|---|---|---|---|---|---|")
+
+    def row(case, ours, theirs, ratio, target, ok):
+        L.append(f"| {case} | {ours} | {theirs} | {ratio} | {target} | "
+                 f"{'' if ok is None else verdict(ok)} |")
+
+    for label, text in SWING_LABELS.items():
+        if f"swing_{label}_s" not in f:
+            continue
+        ok = [("time", f[f"swing_{label}_s"]["median"] <= 75e-6),
+              ("ratio", f[f"swing_ratio_{label}"]["median"] >= 200)]
+        row(f"Swing, Sys H 2 s, knee lock, rtol = atol = 1e-10, {text}, 1 thread",
+            f"wall {fmt_t(f[f'swing_{label}_s'])}; CPU {fmt_t(f[f'swing_{label}_cpu_s'])}",
+            f"scipy DOP853 wall {fmt_t(f['swing_scipy_s'])}; CPU {fmt_t(f['swing_scipy_cpu_s'])}",
+            f"wall {fmt_r(f[f'swing_ratio_{label}'])}; CPU {fmt_r(f[f'swing_ratio_cpu_{label}'])}",
+            "≤ 75 µs; ≥ 200×", ok)
+    for path, text in (("coefficients", "coefficient path"), ("bodies", "body path")):
+        cost, ev = f.get(f"rhs_{path}_s"), f.get(f"swing_{path}_rhs_evaluations")
+        bound, t = f.get(f"swing_{path}_bound_s"), f.get(f"swing_{path}_s")
+        if cost and ev and bound and t:
+            row(f"RHS cost ({text}) × evaluations per swing = compute bound",
+                f"{fmt_t(cost)} × {ev:.0f} = {fmt_t(bound)}",
+                f"scipy DOP853: {f.get('scipy_rhs_evaluations')} evaluations per swing",
+                f"swing ÷ bound: wall {t['median'] / bound:.2g}, "
+                f"CPU {f[f'swing_{path}_cpu_s']['median'] / bound:.2g}", "bound ≈ 37 µs", None)
+    for th in (1, 2):
+        k = f"verified_swings_per_s_threads{th}"
+        if k in f:
+            row(f"Verified swings/s, body path, {th} thread{'s' if th > 1 else ''} (512 kinematic twins)",
+                fmt_r(f[k], "/s"), "", "", "≥ 25,000/s on 2 threads" if th == 2 else "",
+                f[k]["median"] >= 25000 if th == 2 else None)
+    if "count_1mm_threads2_s" in f:
+        row(f"Exact count, 1 mm grid ({f['count_1mm_tuples']:.3g} tuples, "
+            f"{int(f['count_1mm_solutions'])} solutions), 2 threads", fmt_t(f["count_1mm_threads2_s"]),
+            ("numpy brute force " + fmt_t(f["count_1mm_numpy_s"]) + " (1 run)")
+            if "count_1mm_numpy_s" in f else "brute force not run (--quick)",
+            (f"{f['count_1mm_numpy_s'] / f['count_1mm_threads2_s']['median']:.3g}× (medians)"
+             if "count_1mm_numpy_s" in f else ""), "≤ 0.1 s, = brute force",
+            [("time", f["count_1mm_threads2_s"]["median"] <= 0.1)] +
+            ([("count", f["count_1mm_solutions"] == f["count_1mm_brute"])]
+             if "count_1mm_brute" in f else []))
+    for um, _, _ in COUNT_STEPS:
+        k = f"count_{um}um"
+        if k in f:
+            c = f[k]
+            row(f"Exact count, {um / 1000:g} mm grid ({c['tuples']:.3g} tuples), 1 thread",
+                fmt_t(c["threads1_s"]), "numpy " + fmt_t(c["numpy_s"]), fmt_r(c["ratio_threads1"]),
+                "ratio vs numpy", None)
+            row(f"Exact count, {um / 1000:g} mm grid, 2 threads", fmt_t(c["threads2_s"]),
+                "numpy " + fmt_t(c["numpy_s"]), fmt_r(c["ratio_threads2"]), "", None)
+    for g in f.get("grid_method", []):
+        row(f"Tolerance grid method, {g['name'].split('/', 1)[1].replace('/real_time', '')} "
+            f"({g['points']:.3g} points, {int(g['solutions'])} within 1e-3)", fmt_t(g["seconds"]),
+            "", "", "≥ 1e9 points in seconds", g["points"] >= 1e9 and g["seconds"]["median"] < 10)
+    if "refine_slsqp_s" in f:
+        row(f"Refinement, min mass ({f['refine_mass_kg']['limbmatch']:.6g} kg), NLopt SLSQP, 1 thread",
+            f"wall {fmt_t(f['refine_slsqp_s'])}; CPU {fmt_t(f['refine_slsqp_cpu_s'])}",
+            f"scipy SLSQP wall {fmt_t(f['refine_scipy_s'])}; CPU {fmt_t(f['refine_scipy_cpu_s'])}",
+            f"wall {fmt_r(f['refine_ratio'])}; CPU {fmt_r(f['refine_ratio_cpu'])}", "≤ 30 µs; ≥ 15×",
+            [("time", f["refine_slsqp_s"]["median"] <= 30e-6),
+             ("ratio", f["refine_ratio"]["median"] >= 15)])
+    for key, label in (("refine_micro_BM_RefineMinMassIpopt", "Ipopt (exact Hessian)"),
+                       ("refine_micro_BM_RefineMinMassCobyla", "NLopt COBYLA")):
+        if key in f:
+            row(f"Refinement, same problem, {label}", fmt_t(f[key]), "", "",
+                "reported (Ipopt: ~10 ms fixed overhead)" if "Ipopt" in label else "reported", None)
+    e2e = res["end_to_end"]
+    if e2e.get("available"):
+        ph = "; ".join(f"{k} {v['median']:.3g}" for k, v in e2e["phases"].items() if v) or "none reported"
+        row("End to end, `limbmatch run problems/sys_h_kinematic.json`", fmt_t(e2e["wall"]),
+            "", "", "≤ 1 s wall", e2e["wall"]["median"] <= 1.0)
+        L.append(f"\nEnd-to-end phases (results.json fields, median): {ph}\n")
+    else:
+        row("End to end, `limbmatch run` on the Sys H kinematic job", "not available", "", "",
+            "≤ 1 s wall", None)
+        L.append(f"\nEnd to end: {e2e.get('reason')}; the harness runs it as soon as it exists.\n")
+
+    L.append("\n## Scaling\n")
+    L.append("| measure | value | target | |")
+    L.append("|---|---|---|---|")
+    for case, label, expect in (("BM_CountKinematic", "exact count", "sublinear"),
+                                ("BM_SearchKinematic", "search (visits every solution)", "≈ 1")):
+        for th in (1, 2):
+            k = f.get(f"{case}_exponent_threads{th}")
+            if k is not None:
+                ok = k < 0.9 if expect == "sublinear" else 0.8 <= k <= 1.2
+                L.append(f"| time ∝ N^k, {label}, {th} thread(s), k = | {k:.2f} | {expect} | "
+                         f"{verdict(ok)} |")
+    for key, label in (("BM_CountKinematic_speedup", "exact count"),
+                       ("BM_SearchKinematic_speedup", "search"),
+                       ("verified_swings_speedup", "verified swings (512)")):
+        if key in f:
+            s = f[key]
+            at = f" at {s['step_um'] / 1000:g} mm" if "step_um" in s else ""
+            L.append(f"| speed-up 1 → 2 threads, {label}{at} | {s['median_ratio']:.2f}× "
+                     f"(pairs {fmt_r(s['pairs'])}) | ≥ 1.8× | {verdict(s['median_ratio'] >= 1.8)} |")
+    mem = res.get("memory", {})
+    for key, label in (("count", "exact count (benchmark process)"), ("search", "`limbmatch search`")):
+        rows = [r for r in mem.get(key, []) if r.get("max_rss_kb") and r.get("tuples")]
+        if len(rows) >= 2:
+            lo, hi = rows[0], rows[-1]
+            growth = hi["max_rss_kb"] / lo["max_rss_kb"]
+            L.append(f"| peak RSS, {label}: {lo['max_rss_kb'] / 1024:.1f} MiB at {lo['tuples']:.3g} "
+                     f"tuples → {hi['max_rss_kb'] / 1024:.1f} MiB at {hi['tuples']:.3g} | "
+                     f"×{growth:.2f} | independent of grid size | {verdict(growth < 1.5)} |")
+    if plot_files:
+        L.append("\nPlots: " + ", ".join(f"[{p.name}](plots/{p.name})" for p in plot_files) + "\n")
+        for p in plot_files:
+            L.append(f"![{p.stem}](plots/{p.name})")
+        L.append("")
+
+    L.append("\n## Answer checks (the comparators do the same work)\n")
+    L.append("| check | result | detail |")
+    L.append("|---|---|---|")
+    for c in res["checks"]:
+        L.append(f"| {c['check']} | {'pass' if c['passed'] else '**FAIL**'} | {c['detail']} |")
+
+    L.append("\n## All micro-benchmarks (median [min–max] of the repetitions, wall time)\n")
+    L.append("| program | benchmark | time |")
+    L.append("|---|---|---|")
+    for r in res.get("micro", []):
+        L.append(f"| {r['program']} | {r['name']} | {fmt_t(r['seconds'])} |")
+    return "\n".join(L) + "\n"
+
+
+# ---------------------------------------------------------------- main
+
+
+def main():
+    p = argparse.ArgumentParser(description="limbmatch benchmark harness")
+    p.add_argument("--build-dir", default=str(REPO / "build-bench"))
+    p.add_argument("--repetitions", type=int, default=5, help="Google Benchmark repetitions")
+    p.add_argument("--rounds", type=int, default=5, help="paired limbmatch/comparator rounds")
+    p.add_argument("--skip-build", action="store_true")
+    p.add_argument("--quick", action="store_true",
+                   help="2 repetitions and rounds, no 1 mm numpy brute force (a smoke run)")
+    p.add_argument("--out-dir", default=str(BENCH), help="where results.json/.md and plots/ go")
+    args = p.parse_args()
+    if args.quick:
+        args.repetitions, args.rounds = 2, 2
+    out_dir = Path(args.out_dir)
+    raw_dir = Path(args.build_dir) / "benchmark-raw"
+
+    info = machine_info()
+    t_start = time.perf_counter()
+    present = build(args.build_dir, args.skip_build)
+    raw_dir.mkdir(parents=True, exist_ok=True)
+    log("targets:", ", ".join(present))
+
+    micro_docs = {}
+    for prog in present:
+        if prog == "limbmatch":
+            continue
+        try:
+            micro_docs[prog] = gbench(bench_path(args.build_dir, prog), repetitions=args.repetitions,
+                                      out=raw_dir / f"{prog}.json")
+        except Exception as e:  # one failing program must not lose the others
+            log(f"{prog}: {e}")
+
+    rounds = paired_rounds(args.build_dir, args.rounds, present)
+    tight_py = python_json([BENCH / "compare" / "swing_scipy.py", "--repeats", "1", "--tol", "1e-13"])
+    brute = None
+    if not args.quick:
+        brute = python_json([BENCH / "compare" / "count_numpy.py", JOBS / "sys_h_kinematic_1mm.json",
+                             "--step", "0.001", "--repeats", "1"], timeout=7200)
+    memory = memory_scaling(args.build_dir, present)
+    e2e = end_to_end(args.build_dir, args.rounds)
+    info["load_average_end"] = os.getloadavg()
+    info["harness_seconds"] = time.perf_counter() - t_start
+
+    res = analyse(micro_docs, rounds, memory, e2e, brute, tight_py)
+    res["micro"] = summarise_micro(micro_docs)
+    plot_files = plots(res, out_dir / "plots")
+    doc = {"machine": info, "repetitions": args.repetitions, "rounds": args.rounds,
+           "targets_built": present, "figures": res["figures"], "checks": res["checks"],
+           "scaling": res.get("scaling"), "memory": res["memory"], "end_to_end": res["end_to_end"],
+           "micro": res["micro"], "paired_rounds": rounds, "tight_reference": tight_py,
+           "brute_force_1mm": brute, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "results.json").write_text(json.dumps(doc, indent=1, default=str) + "\n")
+    (out_dir / "results.md").write_text(report_md(info, res, args.rounds, args.repetitions, plot_files))
+    failed = [c for c in res["checks"] if not c["passed"]]
+    log(f"done in {info['harness_seconds']:.0f} s; {len(res['checks'])} checks, {len(failed)} failed; "
+        f"wrote {out_dir / 'results.md'}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
