@@ -268,21 +268,14 @@ def memory_scaling(build_dir, present):
 # ---------------------------------------------------------------- end to end
 
 
-def find_seconds(node, prefix=""):
-    """Every numeric field whose key mentions seconds/time, with its JSON path."""
-    found = {}
-    if isinstance(node, dict):
-        for k, v in node.items():
-            path = f"{prefix}.{k}" if prefix else k
-            if isinstance(v, (int, float)) and not isinstance(v, bool) and re.search(
-                    r"second|time|wall|phase", k, re.I):
-                found[path] = v
-            elif isinstance(v, (dict, list)):
-                found.update(find_seconds(v, path))
-    elif isinstance(node, list):
-        for i, v in enumerate(node[:50]):
-            found.update(find_seconds(v, f"{prefix}[{i}]"))
-    return found
+def run_phases(doc):
+    """The phase times of a results document: its top-level `seconds` object
+    (phase -> seconds) if it has one, else every top-level numeric field whose
+    name mentions seconds or time."""
+    if isinstance(doc.get("seconds"), dict):
+        return {k: v for k, v in doc["seconds"].items() if isinstance(v, (int, float))}
+    return {k: v for k, v in doc.items() if isinstance(v, (int, float)) and not isinstance(v, bool)
+            and re.search(r"second|time", k, re.I)}
 
 
 def end_to_end(build_dir, rounds):
@@ -303,7 +296,7 @@ def end_to_end(build_dir, rounds):
             last = p.returncode
             res = out_dir / "results.json"
             if res.exists():
-                phases.append(find_seconds(json.loads(res.read_text())))
+                phases.append(run_phases(json.loads(res.read_text())))
         finally:
             shutil.rmtree(out_dir, ignore_errors=True)
     phase_stats = {}
@@ -733,10 +726,11 @@ def report_md(info, res, rounds_n, reps, plot_files):
                 "reported (Ipopt: ~10 ms fixed overhead)" if "Ipopt" in label else "reported", None)
     e2e = res["end_to_end"]
     if e2e.get("available"):
-        ph = "; ".join(f"{k} {v['median']:.3g}" for k, v in e2e["phases"].items() if v) or "none reported"
+        ph = "; ".join(f"{k} {fmt_t(v)}" for k, v in e2e["phases"].items() if v) or "none reported"
         row("End to end, `limbmatch run problems/sys_h_kinematic.json`", fmt_t(e2e["wall"]),
             "", "", "≤ 1 s wall", e2e["wall"]["median"] <= 1.0)
-        L.append(f"\nEnd-to-end phases (results.json fields, median): {ph}\n")
+        L.append(f"\nEnd-to-end phases (results.json `seconds`, median [min–max] over {rounds_n} runs; "
+                 f"the rest of the wall time lies outside the phases that results.json reports): {ph}\n")
     else:
         row("End to end, `limbmatch run` on the Sys H kinematic job", "not available", "", "",
             "≤ 1 s wall", None)
