@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <exception>
+#include <mutex>
 
 #include <tbb/parallel_for.h>
 
@@ -22,6 +24,46 @@ GridAxis grid_axis(Range r, double step) {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Progress of the planning phase, reported per finished outer grid value and,
+// inside long inner loops, every 2^16 tuples. The callback may throw to
+// cancel (the exception cancels the parallel loops and leaves
+// plan_enumeration).
+struct Cancelled {};  // thrown by every worker once cancelled
+
+
+struct Poller {
+  const ProgressCallback* callback = nullptr;
+  std::size_t total = 1;  // outer grid values of both links
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex mutex;
+
+  void poll() {
+    if (!callback || !*callback) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (cancelled) throw Cancelled{};
+    try {
+      (*callback)(std::min(1.0, static_cast<double>(done.load()) / static_cast<double>(total)));
+    } catch (...) {
+      error = std::current_exception();
+      cancelled = true;  // the other workers stop at their next tick
+      throw Cancelled{};
+    }
+  }
+  void finished_one() {
+    ++done;
+    poll();
+  }
+  // Called once per tuple: polls every 2^16, and stops a worker within 2^10
+  // tuples once another one has been cancelled (TBB only stops new tasks).
+  void tick(std::uint64_t k) {
+    if ((k & 0x3ff) == 0x3ff && cancelled) throw Cancelled{};
+    if ((k & 0xffff) == 0xffff) poll();
+  }
+  std::exception_ptr error;  // what the callback threw
+};
+
 
 // The link's moments accumulated in the order realize() + moments() use
 // (fixed point masses, free masses, segments), so that the sums agree bit for
@@ -121,7 +163,7 @@ struct LinkTarget {
 // keys, which keeps memory small on fine grids).
 template <class Row, class Key, class Make, class KeyOf>
 void build_rows(const std::vector<std::size_t>& vars, const std::vector<GridAxis>& axes, Make make,
-                KeyOf key, std::vector<Row>* rows, std::vector<Key>& keys) {
+                KeyOf key, std::vector<Row>* rows, std::vector<Key>& keys, Poller& poller) {
   const std::size_t outer = axes.empty() ? 1 : axes[0].count;
   std::vector<std::vector<Row>> parts(outer);
   std::vector<std::vector<Key>> key_parts(outer);
@@ -140,10 +182,12 @@ void build_rows(const std::vector<std::size_t>& vars, const std::vector<GridAxis
       }
       for (std::size_t a = 0; a < axes.size(); ++a) x[vars[a]] = axes[a].value(digit[a]);
       make(static_cast<std::uint64_t>(i0) * inner + k, x, part);
+      poller.tick(k);
     }
     key_parts[i0].reserve(part.size());
     for (const Row& r : part) key_parts[i0].push_back(key(r));
     if (rows) parts[i0] = std::move(part);
+    poller.finished_one();
   });
   for (auto& p : key_parts) keys.insert(keys.end(), p.begin(), p.end());
   if (rows)
@@ -235,7 +279,7 @@ bool reachable(const DesignLink& link, const LinkVars& x, std::size_t done, cons
 // Grid enumeration of one link with pruning after each completed free mass.
 template <class Accept>
 void grid_link(const DesignLink& link, const std::vector<GridAxis>& axes, const MomentBox& box,
-               Accept accept) {
+               Accept accept, Poller& poller) {
   // Variables are (m0, p0, m1, p1, ...); recurse over free masses.
   const std::size_t n = link.free.size();
   std::vector<std::uint64_t> stride(2 * n, 1);
@@ -244,9 +288,11 @@ void grid_link(const DesignLink& link, const std::vector<GridAxis>& axes, const 
   tbb::parallel_for(std::size_t{0}, outer, [&](std::size_t i0) {
     LinkVars x{};
     x[0] = axes[0].value(i0);
+    std::uint64_t leaves = 0;
     std::function<void(std::size_t, std::uint64_t)> rec = [&](std::size_t v, std::uint64_t idx) {
       if (v == 2 * n) {
         accept(i0, idx, x);
+        poller.tick(leaves++);
         return;
       }
       for (std::size_t i = 0; i < axes[v].count; ++i) {
@@ -256,6 +302,7 @@ void grid_link(const DesignLink& link, const std::vector<GridAxis>& axes, const 
       }
     };
     rec(1, static_cast<std::uint64_t>(i0) * stride[0]);
+    poller.finished_one();
   });
 }
 
@@ -265,7 +312,7 @@ Range tolerance_range(double t, double tol) {
 }
 
 void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
-               const std::vector<GridAxis>& shank_axes) {
+               const std::vector<GridAxis>& shank_axes, Poller& poller) {
   const DesignSpace& sp = plan.space;
   const Coefficients& t = plan.target;
   const double tol = plan.options.tolerance;
@@ -287,7 +334,7 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
     c.moments = link_moments(sp.shank, x.data());
     c.mass0 = c.moments.mass;
     sparts[i0].push_back(c);
-  });
+  }, poller);
   for (auto& p : sparts) plan.shank.insert(plan.shank.end(), p.begin(), p.end());
   for (const auto& c : plan.shank) plan.shank_m2.push_back(c.mass0);
   if (plan.shank.empty()) return;
@@ -319,7 +366,7 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
     if (full && !narrow(m2, m.mass, 1.0, K, 0.0)) return;
     row.m2 = m2;
     tparts[i0].push_back(row);
-  });
+  }, poller);
   for (auto& p : tparts) plan.thigh.insert(plan.thigh.end(), p.begin(), p.end());
   for (const auto& r : plan.thigh) plan.thigh_m2.push_back(r.m2);
 }
@@ -327,7 +374,7 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
 void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh_vars,
                     const std::vector<GridAxis>& thigh_axes,
                     const std::vector<std::size_t>& shank_vars,
-                    const std::vector<GridAxis>& shank_axes, bool keep) {
+                    const std::vector<GridAxis>& shank_axes, bool keep, Poller& poller) {
   const DesignSpace& sp = plan.space;
   const Coefficients& t = plan.target;
   const MatchLevel level = plan.match.level;
@@ -405,7 +452,7 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
         out.push_back(c);
       },
       [](const LinkCandidate& c) { return c.mass0; }, keep ? &plan.shank : nullptr,
-      plan.shank_m2);
+      plan.shank_m2, poller);
 
   build_rows<ThighRow, Range>(
       thigh_vars, thigh_axes,
@@ -447,7 +494,8 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
         }
         out.push_back(row);
       },
-      [](const ThighRow& r) { return r.m2; }, keep ? &plan.thigh : nullptr, plan.thigh_m2);
+      [](const ThighRow& r) { return r.m2; }, keep ? &plan.thigh : nullptr, plan.thigh_m2,
+      poller);
   plan.degenerate = degenerate.load();
 }
 
@@ -485,7 +533,7 @@ int solve_positions(const DesignLink& link, double S, double J, LinkVars& x,
 void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh_vars,
                     const std::vector<GridAxis>& thigh_axes,
                     const std::vector<std::size_t>& shank_vars,
-                    const std::vector<GridAxis>& shank_axes) {
+                    const std::vector<GridAxis>& shank_axes, Poller& poller) {
   const DesignSpace& sp = plan.space;
   const Coefficients& t = plan.target;
   const bool full = plan.match.level == MatchLevel::full;
@@ -518,7 +566,7 @@ void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
                  out.push_back(c);
                });
       },
-      [](const LinkCandidate& c) { return c.mass0; }, &plan.shank, plan.shank_m2);
+      [](const LinkCandidate& c) { return c.mass0; }, &plan.shank, plan.shank_m2, poller);
   build_rows<ThighRow, Range>(
       thigh_vars, thigh_axes,
       [&](std::uint64_t idx, LinkVars x, std::vector<ThighRow>& out) {
@@ -543,7 +591,7 @@ void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
         row.link.x0 = x;
         out.push_back(row);
       },
-      [](const ThighRow& r) { return r.m2; }, &plan.thigh, plan.thigh_m2);
+      [](const ThighRow& r) { return r.m2; }, &plan.thigh, plan.thigh_m2, poller);
   plan.degenerate = degenerate.load();
 }
 
@@ -561,7 +609,7 @@ std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
 
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
                                  const MatchSpec& match, const SearchOptions& options,
-                                 bool keep_rows) {
+                                 bool keep_rows, const ProgressCallback* progress) {
   EnumerationPlan plan;
   plan.space = space;
   plan.target = target;
@@ -574,17 +622,29 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
   plan.thigh_grid = axes_size(ta);
   plan.shank_grid = axes_size(sa);
   if (plan.thigh_grid == 0 || plan.shank_grid == 0) return plan;
+  Poller poller;
+  poller.callback = progress;
+  poller.total = std::max<std::size_t>(1, (ta.empty() ? 1 : ta[0].count) + (sa.empty() ? 1 : sa[0].count));
   if (options.method == SearchMethod::grid) {
     plan.rule = PairRule::residual;
-    plan_grid(plan, ta, sa);
   } else if (options.solve == SolveFor::positions) {
     plan.rule = match.level == MatchLevel::full ? PairRule::always : PairRule::positions;
-    plan_positions(plan, tv, ta, sv, sa);
   } else {
     plan.rule = match.level == MatchLevel::full      ? PairRule::always
                 : match.level == MatchLevel::similar ? PairRule::lambda_interval
                                                      : PairRule::m2_interval;
-    plan_eliminate(plan, tv, ta, sv, sa, keep_rows);
+  }
+  // Every worker throws Cancelled once the callback has thrown; what leaves
+  // is the callback's own exception.
+  try {
+    if (options.method == SearchMethod::grid)
+      plan_grid(plan, ta, sa, poller);
+    else if (options.solve == SolveFor::positions)
+      plan_positions(plan, tv, ta, sv, sa, poller);
+    else
+      plan_eliminate(plan, tv, ta, sv, sa, keep_rows, poller);
+  } catch (const Cancelled&) {
+    std::rethrow_exception(poller.error);
   }
   return plan;
 }

@@ -178,7 +178,12 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   out.threads = arena.max_concurrency();
   arena.execute([&] {
-    const EnumerationPlan plan = plan_enumeration(space, target, match, options);
+    // Progress: planning is the first half, the pairs the second.
+    const ProgressCallback plan_progress = [&](double f) {
+      if (progress && *progress) (*progress)(0.5 * f);
+    };
+    const EnumerationPlan plan =
+        plan_enumeration(space, target, match, options, true, &plan_progress);
     out.degenerate = plan.degenerate;
     const Context ctx{plan, objectives, options.sample};
     Keeper init;
@@ -196,7 +201,7 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
           const std::size_t now = done += r.size();
           if (progress && *progress) {
             std::lock_guard<std::mutex> lock(progress_mutex);
-            (*progress)(static_cast<double>(now) / static_cast<double>(total));
+            (*progress)(0.5 + 0.5 * static_cast<double>(now) / static_cast<double>(total));
           }
           return k;
         },

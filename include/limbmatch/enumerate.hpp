@@ -94,9 +94,12 @@ struct EnumerationPlan {
 // Builds the plan. Precondition: the space was validated for the method and
 // level (search_json.hpp reports what is not supported). Without `keep_rows`
 // (eliminate only) just shank_m2 and thigh_m2 are filled: enough to count.
+// `progress` gets the fraction of the planning done, from any thread
+// (serialised); it may throw to cancel, the exception propagates.
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
                                  const MatchSpec& match, const SearchOptions& options,
-                                 bool keep_rows = true);
+                                 bool keep_rows = true,
+                                 const ProgressCallback* progress = nullptr);
 
 // One solution, valid during the visit: the design x(lambda) = x0 + lambda x1
 // over the admissible interval `lambda` ([1, 1] unless similar).

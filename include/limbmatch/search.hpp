@@ -75,7 +75,9 @@ struct SearchSummary {
 std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
                           const SearchOptions& options);
 
-// Called with the fraction done, in [0, 1], from any thread (serialised).
+// Called with the fraction done, in [0, 1], from any thread (serialised),
+// often enough to cancel: an exception it throws stops the search and
+// propagates out of search().
 using ProgressCallback = std::function<void(double fraction)>;
 
 // Enumerates the design space. The result does not depend on the thread
