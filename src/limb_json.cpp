@@ -190,8 +190,6 @@ Limb load_limb_file(const std::string& filename) {
   return limb;
 }
 
-namespace {
-
 Json link_to_json(const Link& link) {
   Json j;
   j["length"] = link.length;
@@ -204,8 +202,6 @@ Json link_to_json(const Link& link) {
   }
   return j;
 }
-
-}  // namespace
 
 Json limb_to_json(const Limb& limb) {
   return {{"thigh", link_to_json(limb.thigh)}, {"shank", link_to_json(limb.shank)}};

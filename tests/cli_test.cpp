@@ -65,6 +65,8 @@ struct BadLimb {
   const char* expected;  // substring of stderr: JSON path and reason
 };
 
+void PrintTo(const BadLimb& b, std::ostream* os) { *os << b.name; }
+
 class CliBadInput : public ::testing::TestWithParam<BadLimb> {};
 
 TEST_P(CliBadInput, NamesThePathExitsTwoPrintsNothing) {

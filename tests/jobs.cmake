@@ -1,3 +1,5 @@
 # Tests of the jobs layer (limbmatch_test(NAME) builds tests/NAME.cpp).
 limbmatch_test(anthropometry_test)
 limbmatch_test(job_schema_test)
+limbmatch_test(verify_test)
+limbmatch_test(run_cli_test)

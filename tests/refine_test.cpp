@@ -318,7 +318,9 @@ TEST(RefineCobyla, ReportsWhatItReaches) {
   }
   // Whatever its status, it must not claim a design lighter than the
   // constrained optimum while matching the target.
-  if (r.max_residual <= 1e-9) EXPECT_GE(r.objective, slsqp.objective - 1e-6);
+  if (r.max_residual <= 1e-9) {
+    EXPECT_GE(r.objective, slsqp.objective - 1e-6);
+  }
 }
 
 }  // namespace

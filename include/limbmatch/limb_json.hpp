@@ -29,5 +29,6 @@ Limb load_limb_file(const std::string& filename);
 
 // The limb as a limb-file object (segments written with inertia_com).
 Json limb_to_json(const Limb& limb);
+Json link_to_json(const Link& link);
 
 }  // namespace limbmatch

@@ -1,0 +1,208 @@
+// `limbmatch run` and `limbmatch validate` end to end: every shipped job runs
+// and writes a results document that conforms to its schema; bad jobs are
+// refused with a path-named message, exit code 2 and no output; an interrupted
+// run exits non-zero and leaves nothing behind.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "limbmatch/json_input.hpp"
+#include "test_support.hpp"
+
+namespace limbmatch {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_cli;
+using test::source_path;
+
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "limbmatch_run_" + std::to_string(::getpid()) + "_" + name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+int validate_with_schema(const std::string& schema, const std::string& instance) {
+  const std::string cmd = "/usr/bin/python3 " + source_path("tests/validate_json.py") + " " +
+                          source_path(schema) + " " + instance + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> shipped_jobs() {
+  std::vector<std::string> jobs;
+  for (const auto& entry : fs::directory_iterator(source_path("problems"))) {
+    if (entry.path().extension() != ".json") continue;
+    const Json doc = load_json_file(entry.path().string());
+    if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().filename().string());
+  }
+  std::sort(jobs.begin(), jobs.end());
+  return jobs;
+}
+
+class ShippedJob : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedJob, RunsAndWritesConformingResults) {
+  const std::string job = source_path("problems/" + GetParam());
+  const std::string dir = fresh_dir(GetParam());
+  const auto r = run_cli("run " + job + " --out " + dir + " --threads 2 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir + "/results.json"));
+  EXPECT_EQ(validate_with_schema("schema/results.schema.json", dir + "/results.json"), 0);
+  const Json res = load_json_file(dir + "/results.json");
+  EXPECT_EQ(res["limbmatch_results"], 1);
+  EXPECT_FALSE(res["interrupted"].get<bool>());
+  EXPECT_GT(res["search"]["solutions"].get<double>(), 0) << GetParam();
+  // Exact (eliminate) designs verify: they match to round-off, so their
+  // simulated motion agrees with the reference's to 1e-8 rad.
+  const bool exact = res["job"]["search"]["method"] == "eliminate";
+  std::size_t verified = 0;
+  for (const auto& d : res["designs"]) {
+    ASSERT_TRUE(d.contains("verification")) << d.dump();
+    if (d["verification"]["verified"].get<bool>()) ++verified;
+    else if (exact && d["origin"] == "grid") ADD_FAILURE() << GetParam() << ": " << d.dump();
+  }
+  EXPECT_GT(verified, 0u);
+  EXPECT_TRUE(fs::exists(dir + "/designs.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/trajectory_reference_scenario0.csv"));
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(shipped_jobs()),
+                         [](const auto& info) {
+                           std::string n = info.param.substr(0, info.param.size() - 5);
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST(RunCli, ValidatePrintsTheGridSize) {
+  const auto r = run_cli("validate " + source_path("problems/sys_h_kinematic.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_TRUE(j["valid"].get<bool>());
+  EXPECT_GT(j["grid_points"].get<double>(), 0);
+}
+
+// A Sys H job with `edit` applied to its JSON.
+std::string sys_h_job_with(const std::function<void(Json&)>& edit, const std::string& name) {
+  Json doc = load_json_file(source_path("problems/sys_h_kinematic.json"));
+  edit(doc);
+  return test::write_temp(name + ".json", doc.dump());
+}
+
+struct BadJob {
+  std::string name;
+  std::function<void(Json&)> edit;
+  std::string expected;  // substring of stderr
+};
+
+void PrintTo(const BadJob& b, std::ostream* os) { *os << b.name; }
+
+class RunCliBadJob : public ::testing::TestWithParam<BadJob> {};
+
+TEST_P(RunCliBadJob, RefusedWithPathExitTwoAndNoOutput) {
+  const BadJob& c = GetParam();
+  const std::string job = sys_h_job_with(c.edit, c.name);
+  const std::string dir = fresh_dir(c.name);
+  for (const std::string& cmd : {"run " + job + " --out " + dir, "validate " + job}) {
+    const auto r = run_cli(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << cmd;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << c.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, RunCliBadJob,
+    ::testing::Values(
+        BadJob{"unknown_key", [](Json& j) { j["serch"] = 1; }, "serch: unknown field"},
+        BadJob{"wrong_type", [](Json& j) { j["search"]["position_step"] = "fine"; },
+               "search.position_step: must be a number"},
+        BadJob{"inverted_range",
+               [](Json& j) { j["design"]["thigh"]["free"][0]["mass"] = {5.0, 1.0}; },
+               "design.thigh.free[0].mass"},
+        BadJob{"empty_range",
+               [](Json& j) { j["design"]["shank"]["free"][1]["offset"] = Json::array(); },
+               "design.shank.free[1].offset"},
+        BadJob{"unreachable",
+               [](Json& j) {
+                 for (auto& fm : j["design"]["shank"]["free"]) fm["mass"] = {0.0, 0.1};
+               },
+               "cannot reach"},
+        BadJob{"length_mismatch", [](Json& j) { j["design"]["thigh"]["length"] = 0.55; },
+               "design.thigh.length"},
+        BadJob{"bad_match", [](Json& j) { j["match"] = "approximate"; }, "match"},
+        BadJob{"bad_scenario", [](Json& j) { j["verify"] = {{"scenarios", {{{"duration", -1.0}}}}}; },
+               "verify.scenarios[0].duration"}),
+    [](const auto& info) { return info.param.name; });
+
+TEST(RunCli, RefusesAHugeGridUnlessForced) {
+  const std::string job = sys_h_job_with(
+      [](Json& j) {
+        j["search"]["position_step"] = 0.0001;
+        j["search"]["max_points"] = 1e6;
+      },
+      "huge");
+  const std::string dir = fresh_dir("huge");
+  const auto r = run_cli("run " + job + " --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("max_points"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(RunCli, InterruptedRunExitsNonZeroAndWritesNothing) {
+  // Thousands of designs to verify on long swings (tens of seconds of work):
+  // interrupted after a second, during the verification.
+  const std::string job = sys_h_job_with(
+      [](Json& j) {
+        j["search"] = {{"method", "eliminate"}, {"position_step", 0.01}, {"sample", 5000}};
+        j["refine"] = {{"enabled", false}};
+        Json swing = {{"initial", {{"hip", -0.349066}, {"knee", 0.698132}, {"hip_rate", 0.5}}},
+                      {"duration", 30.0}};
+        j["verify"] = {{"max_sample", 5000}, {"scenarios", {swing, swing}}};
+      },
+      "long");
+  const std::string dir = fresh_dir("long");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = dir + ".log";
+    std::freopen(out.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    ::execl(LIMBMATCH_CLI, LIMBMATCH_CLI, "run", job.c_str(), "--out", dir.c_str(), "--quiet",
+            static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  bool exited = false;
+  for (int i = 0; i < 200 && !exited; ++i) {  // up to 20 s
+    exited = ::waitpid(pid, &status, WNOHANG) == pid;
+    if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (!exited) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    FAIL() << "the run did not stop after SIGINT";
+  }
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(test::read_file(dir + ".log").find("interrupted"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+}  // namespace
+}  // namespace limbmatch
