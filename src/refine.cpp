@@ -43,7 +43,10 @@ void evaluate(RefineReport& r, const DesignSpace& space, const Coefficients& tar
 }
 
 // Why a start cannot be used, or "" if it can (then `vars` holds it, clamped
-// onto the bounds it touches within the tie tolerance).
+// onto the bounds). A start is only a hint: grid designs that sit on a bound
+// carry round-off of the order of the tie tolerance (an exact design at a
+// lambda-interval end, say), so starts within 1e-6 of the range's scale are
+// projected onto the range; only clearly outside starts are refused.
 std::string prepare_start(const DesignProblem& p, const DesignVector& start,
                           const Coefficients& target, const DesignSpace& space,
                           std::vector<double>& vars) {
@@ -56,8 +59,7 @@ std::string prepare_start(const DesignProblem& p, const DesignVector& start,
   for (std::size_t i = 0; i < p.variable_count; ++i) {
     if (!std::isfinite(vars[i]))
       return "start variable " + p.variable_names[i] + " is not a finite number";
-    const double tie = kTieTolerance * std::max(1.0, std::max(std::abs(p.lower[i]),
-                                                              std::abs(p.upper[i])));
+    const double tie = 1e-6 * std::max(1.0, std::max(std::abs(p.lower[i]), std::abs(p.upper[i])));
     if (p.has_lambda && i + 1 == p.variable_count) {
       vars[i] = std::clamp(vars[i], p.lower[i], p.upper[i]);  // lambda is ours to choose
       continue;
