@@ -190,7 +190,7 @@ std::vector<Objective> parse_objectives(const Json* j, const std::string& path,
 void parse_refine(const Json* j, const std::string& path, SearchJob& job, Diagnostics& diag) {
   if (!j) return;
   ObjectReader r(*j, path, diag);
-  job.refine_enabled = r.boolean("enabled", false);
+  job.refine_enabled = r.boolean("enabled", true);
   if (const Json* s = r.array("solvers", false)) {
     job.refine.solvers.clear();
     for (std::size_t i = 0; i < s->size(); ++i) {

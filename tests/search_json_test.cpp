@@ -60,7 +60,7 @@ TEST(SearchJson, DefaultsForEverythingButReferenceAndDesign) {
   EXPECT_EQ(job.options.tolerance, d.tolerance);
   EXPECT_EQ(job.options.max_points, d.max_points);
   EXPECT_EQ(job.objectives.size(), 4u);
-  EXPECT_FALSE(job.refine_enabled);
+  EXPECT_TRUE(job.refine_enabled);  // run and search refine unless told not to
   // Missing reference or design are reported.
   Json empty = Json::object();
   EXPECT_TRUE(has_problem(empty, "reference", "")) << dump_problems(empty);

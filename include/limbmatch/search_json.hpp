@@ -22,7 +22,7 @@ struct SearchJob {
   SearchOptions options;
   std::vector<Objective> objectives;  // default: min_mass, max_mass, min_ratio, max_ratio
   RefineOptions refine;
-  bool refine_enabled = false;        // default: off
+  bool refine_enabled = true;         // default: on
 };
 
 // Reads a whole design-job document. `verify` and `output` are accepted
