@@ -25,6 +25,9 @@ struct Pinned {
 const std::map<std::string, Pinned> kPinned = {
     {"sys_h_kinematic.json", {469, 3645}},
     {"sys_h_full.json", {24, 45}},
+    {"sys_h_similar_socket.json", {13531, 275625}},
+    {"transfemoral_winter.json", {3335, 234256}},
+    {"dantchev_two_mass_prosthesis.json", {154250, 3904576}},
 };
 
 std::vector<std::filesystem::path> search_jobs() {
@@ -60,7 +63,7 @@ TEST(SearchRegression, EveryShippedJobHasItsPinnedCount) {
               it->second.solutions)
         << name;
     const bool brute_feasible = job.options.method == SearchMethod::eliminate &&
-                                job.match.level != MatchLevel::full && s1.points <= 200000;
+                                job.match.level != MatchLevel::full && s1.points <= 300000;
     if (brute_feasible) {
       const auto brute = test::brute_force_eliminate(job.space, job.target, job.match,
                                                      job.options.position_step);
