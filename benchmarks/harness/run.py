@@ -755,6 +755,11 @@ def report_md(info, res, rounds_n, reps, plot_files):
             at = f" at {s['step_um'] / 1000:g} mm" if "step_um" in s else ""
             L.append(f"| speed-up 1 → 2 threads, {label}{at} | {s['median_ratio']:.2f}× "
                      f"(pairs {fmt_r(s['pairs'])}) | ≥ 1.8× | {verdict(s['median_ratio'] >= 1.8)} |")
+    for case, label in (("BM_CountKinematic", "exact count"), ("BM_SearchKinematic", "search")):
+        by = f.get(f"{case}_speedups_by_size")
+        if by:
+            L.append(f"| speed-up 1 → 2 threads, {label}, by grid step | " + ", ".join(
+                f"{r['step_um'] / 1000:g} mm {r['median_ratio']:.2f}×" for r in by) + " | | |")
     mem = res.get("memory", {})
     for key, label in (("count", "exact count (benchmark process)"), ("search", "`limbmatch search`")):
         rows = [r for r in mem.get(key, []) if r.get("max_rss_kb") and r.get("tuples")]
@@ -787,6 +792,18 @@ def report_md(info, res, rounds_n, reps, plot_files):
 # ---------------------------------------------------------------- main
 
 
+def render_only(out_dir):
+    doc = json.loads((out_dir / "results.json").read_text())
+    res = {k: doc[k] for k in ("figures", "checks", "scaling", "memory", "end_to_end", "micro")}
+    # JSON turned the thread-count keys into strings
+    res["scaling"] = {case: {int(th): rows for th, rows in v.items()}
+                      for case, v in (res["scaling"] or {}).items()}
+    plot_files = plots(res, out_dir / "plots")
+    (out_dir / "results.md").write_text(report_md(doc["machine"], res, doc["rounds"],
+                                                  doc["repetitions"], plot_files))
+    return 0
+
+
 def main():
     p = argparse.ArgumentParser(description="limbmatch benchmark harness")
     p.add_argument("--build-dir", default=str(REPO / "build-bench"))
@@ -796,7 +813,11 @@ def main():
     p.add_argument("--quick", action="store_true",
                    help="2 repetitions and rounds, no 1 mm numpy brute force (a smoke run)")
     p.add_argument("--out-dir", default=str(BENCH), help="where results.json/.md and plots/ go")
+    p.add_argument("--render-only", action="store_true",
+                   help="rewrite results.md and the plots from the results.json of a complete run")
     args = p.parse_args()
+    if args.render_only:
+        return render_only(Path(args.out_dir))
     if args.quick:
         args.repetitions, args.rounds = 2, 2
     out_dir = Path(args.out_dir)
