@@ -812,10 +812,15 @@ def main():
     p.add_argument("--skip-build", action="store_true")
     p.add_argument("--quick", action="store_true",
                    help="2 repetitions and rounds, no 1 mm numpy brute force (a smoke run)")
-    p.add_argument("--out-dir", default=str(BENCH), help="where results.json/.md and plots/ go")
+    p.add_argument("--out-dir", default=None,
+                   help="where results.json/.md and plots/ go (default: benchmarks/, or "
+                        "BUILD_DIR/quick-results with --quick, so that a smoke run never "
+                        "replaces the committed table)")
     p.add_argument("--render-only", action="store_true",
                    help="rewrite results.md and the plots from the results.json of a complete run")
     args = p.parse_args()
+    if args.out_dir is None:
+        args.out_dir = str(Path(args.build_dir) / "quick-results") if args.quick else str(BENCH)
     if args.render_only:
         return render_only(Path(args.out_dir))
     if args.quick:
