@@ -4,8 +4,10 @@ The eliminate method of a design job with two free masses per link (e.g.
 problems/sys_h_kinematic.json): every position variable on a grid of `step`,
 the four masses solved exactly from a, d (shank) and e, f (thigh, given the
 shank mass M2), and a tuple counts when every mass lies within its range.
-Every one of the grid's position tuples is tested (vectorised: a block of
-thigh tuples against every shank tuple that solves with admissible masses).
+Every one of the grid's position tuples is decided: a shank tuple whose own
+masses are out of range fails for every thigh tuple, so it is dropped once;
+every other (thigh tuple, shank tuple) pair is tested, vectorised, a block of
+thigh tuples against all those shank tuples at a time.
 
 Bounds are settled with limbmatch's one tie tolerance (1e-9 of the bound's
 scale, design_space.hpp), so exact ties count alike.
