@@ -10,11 +10,8 @@ namespace limbmatch {
 
 namespace {
 
-std::string csv_number(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+// Shortest text that reads back to the same double.
+std::string csv_number(double x) { return format_number(x); }
 
 Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
@@ -112,33 +109,16 @@ std::string designs_csv(const Job& job, const RunReport& report) {
 
 std::string samples_csv(const std::vector<Sample>& samples) {
   std::ostringstream out;
-  out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,"
+  out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,energy,"
          "hip_force_x,hip_force_y,knee_force_x,knee_force_y,hip_force_radial,"
-         "hip_force_tangential,knee_force_radial,knee_force_tangential,energy,foot_x,foot_y,"
-         "locked\n";
+         "hip_force_tangential,knee_force_radial,knee_force_tangential,foot_x,foot_y,locked\n";
   for (const Sample& s : samples) {
-    const double v[] = {s.t,
-                        s.state.theta1,
-                        s.state.knee(),
-                        s.state.phi,
-                        s.state.theta1_rate,
-                        s.state.knee_rate(),
-                        s.state.phi_rate,
-                        s.theta1_acc,
-                        s.knee_acc(),
-                        s.phi_acc,
-                        s.forces.hip.x(),
-                        s.forces.hip.y(),
-                        s.forces.knee.x(),
-                        s.forces.knee.y(),
-                        s.forces.hip_link[0],
-                        s.forces.hip_link[1],
-                        s.forces.knee_link[0],
-                        s.forces.knee_link[1],
-                        s.energy,
-                        s.foot.x(),
-                        s.foot.y()};
-    for (double x : v) out << csv_number(x) << ',';
+    for (double x : {s.t, s.state.theta1, s.state.knee(), s.state.phi, s.state.theta1_rate,
+                     s.state.knee_rate(), s.state.phi_rate, s.theta1_acc, s.knee_acc(), s.phi_acc,
+                     s.energy, s.forces.hip.x(), s.forces.hip.y(), s.forces.knee.x(),
+                     s.forces.knee.y(), s.forces.hip_link.x(), s.forces.hip_link.y(),
+                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()})
+      out << csv_number(x) << ',';
     out << (s.locked ? 1 : 0) << '\n';
   }
   return out.str();

@@ -5,6 +5,8 @@
 
 #include "commands.hpp"
 #include "limbmatch/limb_json.hpp"
+#include "limbmatch/output_files.hpp"
+#include "limbmatch/results.hpp"
 #include "limbmatch/scenario_json.hpp"
 #include "limbmatch/simulate.hpp"
 
@@ -53,25 +55,11 @@ Json event_json(const Event& e) {
 }
 
 void write_csv(const std::string& filename, const std::vector<Sample>& samples) {
-  std::ofstream out(filename, std::ios::binary);
-  if (!out) throw InputError(filename, {{"", "cannot write the file"}});
-  out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,energy,"
-         "hip_force_x,hip_force_y,knee_force_x,knee_force_y,hip_force_radial,"
-         "hip_force_tangential,knee_force_radial,knee_force_tangential,foot_x,foot_y,locked\n";
-  auto num = [&out](double x) -> std::ofstream& {
-    out << format_number(x) << ',';
-    return out;
-  };
-  for (const Sample& s : samples) {
-    for (double x : {s.t, s.state.theta1, s.state.knee(), s.state.phi, s.state.theta1_rate,
-                     s.state.knee_rate(), s.state.phi_rate, s.theta1_acc, s.knee_acc(), s.phi_acc,
-                     s.energy, s.forces.hip.x(), s.forces.hip.y(), s.forces.knee.x(),
-                     s.forces.knee.y(), s.forces.hip_link.x(), s.forces.hip_link.y(),
-                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()})
-      num(x);
-    out << (s.locked ? 1 : 0) << '\n';
+  try {
+    write_file_atomically(filename, samples_csv(samples));
+  } catch (const std::runtime_error&) {
+    throw InputError(filename, {{"", "cannot write the file"}});
   }
-  if (!out) throw InputError(filename, {{"", "cannot write the file"}});
 }
 
 }  // namespace
