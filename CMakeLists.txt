@@ -37,6 +37,7 @@ add_library(limbmatch_core STATIC
 include(cmake/simulation.cmake)
 include(cmake/search.cmake)
 include(cmake/jobs.cmake)
+include(cmake/reproduction.cmake)
 target_include_directories(limbmatch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(limbmatch_core PRIVATE ${LIMBMATCH_WARNINGS})
 target_compile_definitions(limbmatch_core PUBLIC LIMBMATCH_VERSION="${PROJECT_VERSION}")
