@@ -32,7 +32,7 @@ struct Marker {
 };
 
 std::vector<Marker> markers(const std::string& doc) {
-  static const std::regex re(R"(([-+]?[0-9][0-9.]*(?:e[-+]?[0-9]+)?%?|\(skipped\))<!--(v|lt|skip):([a-z0-9_.]+)-->)");
+  static const std::regex re(R"(([-+]?[0-9][0-9.]*(?:e[-+]?[0-9]+)?%?|\(skipped\))<!--(v|lt|skip):([A-Za-z0-9_.]+)-->)");
   std::vector<Marker> out;
   for (auto it = std::sregex_iterator(doc.begin(), doc.end(), re); it != std::sregex_iterator(); ++it)
     out.push_back({(*it)[1].str(), (*it)[2].str(), (*it)[3].str()});
@@ -108,6 +108,7 @@ TEST(Reproduction, EveryNumberOfTheDocumentMatchesTheCode) {
   const auto ms = markers(doc);
   // The document carries a few hundred numbers; far fewer means the markers broke.
   ASSERT_GT(ms.size(), 300u);
+  EXPECT_EQ(doc.find("{{"), std::string::npos) << "an unfilled placeholder";
   for (const auto& line : mismatches(doc, f)) ADD_FAILURE() << line;
 }
 

@@ -496,7 +496,7 @@ def plots(out, series, traces):
 
 # ---------------------------------------------------------------- document
 
-PLACEHOLDER = re.compile(r"\{\{([^|{}]+)\|([a-z0-9_.]+)\}\}")
+PLACEHOLDER = re.compile(r"\{\{([^|{}]+)\|([A-Za-z0-9_.]+)\}\}")
 
 
 def render(template, values, skipped):
@@ -515,7 +515,10 @@ def render(template, values, skipped):
         if fmt == "d":
             return f"{int(round(v))}<!--v:{name}-->"
         return f"{v:{fmt}}<!--v:{name}-->"
-    return PLACEHOLDER.sub(sub, template)
+    doc = PLACEHOLDER.sub(sub, template)
+    if "{{" in doc:
+        sys.exit("reproduce: a placeholder was left unfilled: " + doc[doc.index("{{"):][:60])
+    return doc
 
 
 def main():
