@@ -1,17 +1,14 @@
 // Cost of one right-hand-side evaluation on the coefficient path.
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include "limbmatch/dynamics.hpp"
 
 namespace limbmatch {
 namespace {
 
-Limb sys_h() {
-  Limb limb;
-  limb.thigh = {0.6, {{4.0, 0.2}, {3.5, 0.4}}, {}};
-  limb.shank = {0.5, {{2.0, 0.1}, {1.5, 0.3}}, {}};
-  return limb;
-}
+using bench::sys_h;
 
 void BM_FreeAccelerations(benchmark::State& state) {
   const SwingModel m = swing_model(sys_h());

@@ -3,18 +3,15 @@
 // rtol = atol = 1e-10) on each path with a reused workspace.
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include "limbmatch/body_dynamics.hpp"
 #include "limbmatch/simulate.hpp"
 
 namespace limbmatch {
 namespace {
 
-Limb sys_h() {
-  Limb limb;
-  limb.thigh = {0.6, {{4.0, 0.2}, {3.5, 0.4}}, {}};
-  limb.shank = {0.5, {{2.0, 0.1}, {1.5, 0.3}}, {}};
-  return limb;
-}
+using bench::sys_h;
 
 // problems/sys_h_swing.json
 Scenario toe_off() {

@@ -8,6 +8,8 @@
 // that the harness can check the scipy comparator against the same numbers.
 #include <benchmark/benchmark.h>
 
+#include "bench_support.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -24,12 +26,7 @@
 namespace limbmatch {
 namespace {
 
-Limb sys_h() {
-  Limb limb;
-  limb.thigh = {0.6, {{4.0, 0.2}, {3.5, 0.4}}, {}};
-  limb.shank = {0.5, {{2.0, 0.1}, {1.5, 0.3}}, {}};
-  return limb;
-}
+using bench::sys_h;
 
 // The harness's swing: toe-off state of problems/sys_h_swing.json without the wall.
 Scenario swing_scenario(double tolerance, double sample_interval) {

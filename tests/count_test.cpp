@@ -13,12 +13,7 @@
 namespace limbmatch {
 namespace {
 
-SearchJob load_job(const std::string& relative) {
-  Diagnostics diag;
-  SearchJob job = parse_search_job(load_json_file(test::source_path(relative)), diag);
-  diag.throw_if_any(relative);
-  return job;
-}
+using test::load_search_job;
 
 TEST(Count, IntervalHitsMatchDirectLoop) {
   std::mt19937 rng(7);
@@ -40,19 +35,19 @@ TEST(Count, IntervalHitsMatchDirectLoop) {
 }
 
 TEST(Count, EqualsSearchForEveryLevelAndMethod) {
-  SearchJob kin = load_job("problems/sys_h_kinematic.json");
+  SearchJob kin = load_search_job("problems/sys_h_kinematic.json");
   kin.options.position_step = 0.01;
-  SearchJob full = load_job("problems/sys_h_full.json");
+  SearchJob full = load_search_job("problems/sys_h_full.json");
   full.options.position_step = 0.002;
   SearchJob similar = kin;
   similar.match = {MatchLevel::similar, {0.6, 1.0}};
   similar.space.shank.fixed.masses.push_back({0.3, 0.2});
   similar.options.position_step = 0.025;
-  SearchJob grid = load_job("problems/sys_h_kinematic.json");
+  SearchJob grid = load_search_job("problems/sys_h_kinematic.json");
   grid.options.method = SearchMethod::grid;
   grid.options.mass_step = 0.25;
   grid.options.tolerance = 0.01;
-  SearchJob positions = load_job("problems/sys_h_kinematic.json");
+  SearchJob positions = load_search_job("problems/sys_h_kinematic.json");
   positions.options.solve = SolveFor::positions;
   positions.options.mass_step = 0.1;
   for (const SearchJob* job : {&kin, &full, &similar, &grid, &positions}) {
@@ -68,7 +63,7 @@ TEST(Count, EqualsSearchForEveryLevelAndMethod) {
 // The interval count on a 0.02 m grid against the brute force over every
 // position tuple (~10^5 tuples, each realised and solved by the test itself).
 TEST(Count, KinematicIntervalCountMatchesBruteForce) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   job.options.position_step = 0.02;
   const CountResult c = count_solutions(job.space, job.target, job.match, job.options);
   ASSERT_TRUE(c.by_intervals);
@@ -79,7 +74,7 @@ TEST(Count, KinematicIntervalCountMatchesBruteForce) {
 }
 
 TEST(Count, FullIsTheProductOfTheLinks) {
-  const SearchJob job = load_job("problems/sys_h_full.json");
+  const SearchJob job = load_search_job("problems/sys_h_full.json");
   const CountResult c = count_solutions(job.space, job.target, job.match, job.options);
   EXPECT_EQ(c.solutions, c.thigh_rows * c.shank_rows);
   EXPECT_GT(c.thigh_rows, 1u);

@@ -15,12 +15,7 @@
 namespace limbmatch {
 namespace {
 
-SearchJob load_job(const std::string& relative) {
-  Diagnostics diag;
-  SearchJob job = parse_search_job(load_json_file(test::source_path(relative)), diag);
-  diag.throw_if_any(relative);
-  return job;
-}
+using test::load_search_job;
 
 // Every solution of a plan, with its design at the middle of its lambda range.
 struct Found {
@@ -54,7 +49,7 @@ DesignSpace with_fixed_parts(DesignSpace s) {
 }
 
 TEST(Eliminate, KinematicMatchesBruteForce) {
-  const SearchJob job = load_job("problems/sys_h_kinematic.json");
+  const SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   const EnumerationPlan plan = plan_enumeration(job.space, job.target, job.match, job.options);
   std::vector<test::Tuple> found;
   for (const auto& f : all_solutions(plan))
@@ -66,7 +61,7 @@ TEST(Eliminate, KinematicMatchesBruteForce) {
 }
 
 TEST(Eliminate, SimilarWithFixedPartsMatchesBruteForce) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   job.space = with_fixed_parts(job.space);
   job.match = {MatchLevel::similar, {0.5, 1.0}};
   const EnumerationPlan plan = plan_enumeration(job.space, job.target, job.match, job.options);
@@ -94,7 +89,7 @@ TEST(Eliminate, SimilarWithFixedPartsMatchesBruteForce) {
 // whose solved offsets happen to lie on the grid are exactly the grid tuples
 // whose kinematic masses also give k and s.
 TEST(Eliminate, FullOnGridSubsetMatchesBruteForce) {
-  const SearchJob job = load_job("problems/sys_h_full.json");
+  const SearchJob job = load_search_job("problems/sys_h_full.json");
   const double step = job.options.position_step;
   const EnumerationPlan plan = plan_enumeration(job.space, job.target, job.match, job.options);
   std::vector<test::Tuple> on_grid;
@@ -123,7 +118,7 @@ TEST(Eliminate, FullOnGridSubsetMatchesBruteForce) {
 }
 
 void expect_positions_match_brute_force(MatchLevel level, double mass_step) {
-  SearchJob job = load_job(level == MatchLevel::full ? "problems/sys_h_full.json"
+  SearchJob job = load_search_job(level == MatchLevel::full ? "problems/sys_h_full.json"
                                                      : "problems/sys_h_kinematic.json");
   job.options.solve = SolveFor::positions;
   job.options.mass_step = mass_step;
@@ -151,7 +146,7 @@ TEST(Eliminate, SolvePositionsFullMatchesBruteForce) {
 }
 
 SearchJob small_grid_job(MatchLevel level) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   job.match.level = level;
   job.options.method = SearchMethod::grid;
   job.options.mass_step = 0.5;
@@ -180,7 +175,7 @@ TEST(Grid, FullMatchesBruteForce) { expect_grid_matches_brute_force(MatchLevel::
 // value its solved masses sit exactly at both bounds (up to round-off, either
 // side): the tie tolerance must still admit it, on every build.
 TEST(Eliminate, TiePointOnTheGridIsCounted) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   const double m[4] = {4.0, 3.5, 2.0, 1.5};
   for (std::size_t i = 0; i < 4; ++i) {
     FreeMass& fm = i < 2 ? job.space.thigh.free[i] : job.space.shank.free[i - 2];
@@ -192,7 +187,7 @@ TEST(Eliminate, TiePointOnTheGridIsCounted) {
   const DesignVector sys_h = {4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};
   for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(s.sample[0].x[i], sys_h[i], 1e-12);
   // In the full job, found with the default ranges too.
-  const SearchJob full = load_job("problems/sys_h_full.json");
+  const SearchJob full = load_search_job("problems/sys_h_full.json");
   const SearchSummary f = search(full.space, full.target, full.match, full.options,
                                  {{ObjectiveKind::closest, sys_h}});
   ASSERT_TRUE(f.best[0].found);
@@ -226,7 +221,7 @@ TEST(Search, SameResultOnOneAndTwoThreads) {
       {ObjectiveKind::min_ratio, {}}, {ObjectiveKind::max_ratio, {}},
       {ObjectiveKind::closest, {4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2}}};
   std::vector<SearchJob> jobs;
-  SearchJob fine = load_job("problems/sys_h_kinematic.json");
+  SearchJob fine = load_search_job("problems/sys_h_kinematic.json");
   fine.options.position_step = 0.01;  // ~1e6 solutions: many chunks per thread
   jobs.push_back(fine);
   SearchJob similar = fine;
@@ -235,7 +230,7 @@ TEST(Search, SameResultOnOneAndTwoThreads) {
   similar.options.position_step = 0.02;
   jobs.push_back(similar);
   jobs.push_back(small_grid_job(MatchLevel::kinematic));
-  SearchJob positions = load_job("problems/sys_h_kinematic.json");
+  SearchJob positions = load_search_job("problems/sys_h_kinematic.json");
   positions.options.solve = SolveFor::positions;
   positions.options.mass_step = 0.1;
   jobs.push_back(positions);
@@ -257,7 +252,7 @@ TEST(Search, SameResultOnOneAndTwoThreads) {
 TEST(Search, EveryReportedDesignMatches) {
   for (const char* file : {"problems/sys_h_kinematic.json", "problems/sys_h_full.json"}) {
     for (SearchMethod method : {SearchMethod::eliminate, SearchMethod::grid}) {
-      SearchJob job = load_job(file);
+      SearchJob job = load_search_job(file);
       job.options.method = method;
       job.options.mass_step = 0.25;
       job.options.tolerance = 0.01;
@@ -282,7 +277,7 @@ TEST(Search, EveryReportedDesignMatches) {
 // The Pareto set is what it claims: no solution (in the sample) dominates it,
 // and no member dominates another.
 TEST(Search, ParetoSetIsNonDominated) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   job.options.sample = 100000;  // keep every solution
   const SearchSummary s = search(job.space, job.target, job.match, job.options, job.objectives);
   ASSERT_EQ(s.sample.size(), s.solutions);
@@ -304,7 +299,7 @@ TEST(Search, ParetoSetIsNonDominated) {
 // from its own bodies, swings like the reference through knee lock and a wall
 // impact: every term of the hybrid swing is homogeneous in a, b, d, e, f.
 TEST(Search, LightestSimilarDesignSwingsLikeTheReference) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   job.space = with_fixed_parts(job.space);
   job.match = {MatchLevel::similar, {0.3, 1.0}};
   const SearchSummary s =
@@ -348,7 +343,7 @@ TEST(Search, LightestSimilarDesignSwingsLikeTheReference) {
 // A progress callback that throws cancels the search, even in the middle of a
 // grid far too large to finish (its exception, not another, comes out).
 TEST(Search, ThrowingProgressCallbackCancels) {
-  SearchJob job = load_job("problems/sys_h_kinematic.json");
+  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
   job.options.method = SearchMethod::grid;
   job.options.position_step = 0.0005;
   job.options.mass_step = 0.001;

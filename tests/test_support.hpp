@@ -101,3 +101,17 @@ inline Limb kinematic_twin(const Coefficients& target, double l1, double l2, dou
 }
 
 }  // namespace limbmatch::test
+
+#include "limbmatch/search_json.hpp"
+
+namespace limbmatch::test {
+
+// The search part of a shipped design job (path relative to the source tree).
+inline SearchJob load_search_job(const std::string& relative) {
+  Diagnostics diag;
+  SearchJob job = parse_search_job(load_json_file(source_path(relative)), diag);
+  diag.throw_if_any(relative);
+  return job;
+}
+
+}  // namespace limbmatch::test
