@@ -7,6 +7,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"limbmatch: find prosthesis designs that swing like a healthy limb"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", LIMBMATCH_VERSION);
   limbmatch::cli::Action action;
   limbmatch::cli::add_coeffs(app, action);
   limbmatch::cli::add_modes(app, action);

@@ -2,6 +2,7 @@
 // `limbmatch validate JOB` (check a job and say how large its grid is).
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -57,8 +58,11 @@ void add_run(CLI::App& app, Action& action) {
   run->add_flag("--force", args->force, "run even a grid larger than search.max_points");
   run->callback([&action, args] {
     action = [args] {
+      const auto t0 = std::chrono::steady_clock::now();
       const Job job = load_job(args->job);
       check_grid_size(job, args->force);
+      const double validate_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       install_interrupt_handlers();
       const bool show = !args->quiet && ::isatty(STDERR_FILENO);
       RunOptions options;
@@ -68,7 +72,8 @@ void add_run(CLI::App& app, Action& action) {
           std::fprintf(stderr, "\r%-8s %5.1f%%", phase.c_str(), 100.0 * f);
           std::fflush(stderr);
         };
-      const RunReport report = run_job(job, options);
+      RunReport report = run_job(job, options);
+      report.phases.insert(report.phases.begin(), {"validate", validate_seconds});
       if (show) std::fprintf(stderr, "\r%-20s\r", "");
       if (report.interrupted) {
         std::string done;
