@@ -85,6 +85,32 @@ INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(shipped_jobs(
                            return n;
                          });
 
+// The whole results document, timings and the thread count aside, is the
+// same on 1 and on 2 threads.
+TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
+  auto strip = [](Json r) {
+    r.erase("seconds");
+    r.erase("threads");
+    r["search"].erase("seconds");
+    r["search"].erase("threads");
+    for (auto& d : r["designs"])
+      if (d.contains("solver")) d["solver"].erase("seconds");
+    return r;
+  };
+  const std::string job = source_path("problems/sys_h_similar_socket.json");
+  Json results[2];
+  for (int threads : {1, 2}) {
+    const std::string dir = fresh_dir("threads" + std::to_string(threads));
+    const auto r = run_cli("run " + job + " --out " + dir + " --quiet --threads " +
+                           std::to_string(threads));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    results[threads - 1] = strip(load_json_file(dir + "/results.json"));
+    fs::remove_all(dir);
+  }
+  EXPECT_EQ(results[0]["designs"].size(), results[1]["designs"].size());
+  EXPECT_TRUE(results[0] == results[1]);
+}
+
 TEST(RunCli, ValidatePrintsTheGridSize) {
   const auto r = run_cli("validate " + source_path("problems/sys_h_kinematic.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
