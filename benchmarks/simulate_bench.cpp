@@ -1,11 +1,8 @@
-// Cost of the swing simulator: one right-hand side on each dynamics path, and
-// one Sys H swing from toe-off (2 s, knee-lock events and an inelastic wall,
+// Cost of the swing simulator: one Sys H swing from toe-off (2 s, knee-lock events and an inelastic wall,
 // rtol = atol = 1e-10) on each path with a reused workspace.
 #include <benchmark/benchmark.h>
 
 #include "bench_support.hpp"
-
-#include "limbmatch/body_dynamics.hpp"
 #include "limbmatch/simulate.hpp"
 
 namespace limbmatch {
@@ -23,28 +20,8 @@ Scenario toe_off() {
   return sc;
 }
 
-void BM_RhsCoefficients(benchmark::State& state) {
-  const SwingModel m = swing_model(sys_h());
-  Vec2 q(0.3, -0.2), qd(1.0, 2.0);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(q);
-    const Vec2 qdd = free_accelerations(m, q, qd);
-    benchmark::DoNotOptimize(qdd);
-  }
-}
-BENCHMARK(BM_RhsCoefficients);
-
-void BM_RhsBodies(benchmark::State& state) {
-  const BodyModel m = body_model(sys_h());
-  Vec2 q(0.3, -0.2), qd(1.0, 2.0);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(q);
-    const Vec2 qdd = body_free_accelerations(m, q, qd);
-    benchmark::DoNotOptimize(qdd);
-  }
-}
-BENCHMARK(BM_RhsBodies);
-
+// (The right-hand side alone is measured on both paths in swing_scaling_bench,
+// the coefficient path's functions in dynamics_bench.)
 void BM_SysHSwing(benchmark::State& state, DynamicsPath path, StepperKind stepper) {
   Scenario sc = toe_off();
   sc.stepper = stepper;
