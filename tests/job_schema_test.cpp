@@ -36,6 +36,7 @@ std::vector<std::string> shipped_jobs() {
 
 TEST(JobSchema, EveryShippedJobConforms) {
   const auto jobs = shipped_jobs();
+  ASSERT_GE(jobs.size(), 6u);
   for (const auto& job : jobs) EXPECT_EQ(validate(job), 0) << job;
 }
 
