@@ -67,7 +67,10 @@ Json results_json(const Job& job, const RunReport& report) {
     Json dj = design_json(s.space, s.target, s.match, d.design);
     dj["label"] = d.label;
     dj["origin"] = d.origin;
-    if (d.refine) dj["solver"] = refine_report_json(s.space, *d.refine);
+    if (d.refine) {
+      dj.erase("index");  // a refined design is off the grid
+      dj["solver"] = refine_report_json(s.space, *d.refine);
+    }
     if (d.verification) dj["verification"] = verification_json(*d.verification, s.match.level);
     j["designs"].push_back(std::move(dj));
   }
