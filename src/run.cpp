@@ -119,6 +119,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     VerifyOptions vo = job.verify;
     vo.threads = threads;
     vo.cancelled = [] { return interrupted(); };
+    if (options.progress) vo.progress = [&](double f) { options.progress("verify", f); };
     report.reference_runs = simulate_reference(s.reference, vo);
     std::vector<Limb> limbs;
     for (const auto& d : report.designs) limbs.push_back(realize(s.space, d.design.x));

@@ -1,8 +1,10 @@
 #include "limbmatch/verify.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -108,6 +110,8 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
     SimResult result;
   };
   tbb::enumerable_thread_specific<Worker> workers;
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
   const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
   tbb::task_arena arena(threads);
   arena.execute([&] {
@@ -125,6 +129,11 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
         comparisons.push_back(compare_runs(w.result, reference_runs[s]));
       }
       out[i] = judge(comparisons, level, options.thresholds);
+      const std::size_t now = ++done;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(static_cast<double>(now) / static_cast<double>(designs.size()));
+      }
     });
   });
   return out;

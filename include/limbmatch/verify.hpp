@@ -31,6 +31,8 @@ struct VerifyOptions {
   // Polled before each design; when it returns true the remaining designs
   // are skipped (their Verification says so) and verify_designs returns.
   std::function<bool()> cancelled;
+  // Called with the fraction of designs done, from any worker (serialised).
+  std::function<void(double)> progress;
 };
 
 // Paper 2's swing from toe-off (hip -20 deg, knee 40 deg, hip rate 0.5 rad/s)
