@@ -1,5 +1,6 @@
 #include "limbmatch/results.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -73,6 +74,12 @@ Json results_json(const Job& job, const RunReport& report) {
     }
     if (d.verification) dj["verification"] = verification_json(*d.verification, s.match.level);
     j["designs"].push_back(std::move(dj));
+  }
+  j["unconverged_refinements"] = Json::array();
+  for (const auto& [label, r] : report.unconverged) {
+    Json u = refine_report_json(s.space, r);
+    u["label"] = label;
+    j["unconverged_refinements"].push_back(std::move(u));
   }
   return j;
 }
@@ -153,6 +160,17 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
   }
   // results.json last: its presence says the run's files are complete.
   put("results.json", results_json(job, report).dump(2) + "\n");
+  // Trajectories an earlier run left (other objectives, more scenarios) would
+  // pass for this run's: remove them. Nothing else in the directory is touched.
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.rfind("trajectory_", 0) == 0 && name.size() > 4 &&
+                      name.compare(name.size() - 4, 4, ".csv") == 0;
+    const bool this_run = std::any_of(written.begin(), written.end(), [&](const std::string& w) {
+      return fs::path(w).filename() == entry.path().filename();
+    });
+    if (ours && !this_run) fs::remove(entry.path());
+  }
   return written;
 }
 

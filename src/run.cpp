@@ -97,10 +97,15 @@ RunReport run_job(const Job& job, const RunOptions& options) {
         for (Solver solver : s.refine.solvers) {
           RefineReport r = refine(s.space, s.target, s.match, s.objectives[o], starts[o][k], solver,
                                   s.refine);
-          ReportedDesign d{"refined:" + s.objectives[o].name() + ":" + to_string(solver) + ":" +
-                               std::to_string(k),
-                           "refine", kept_from(s.space, r.x, r.lambda), r, {}};
-          report.designs.push_back(std::move(d));
+          const std::string label = "refined:" + s.objectives[o].name() + ":" +
+                                    to_string(solver) + ":" + std::to_string(k);
+          // Only a converged solve is a design; the others are reported as
+          // solves (their x is no optimum and may be the start itself).
+          if (r.status == RefineStatus::converged)
+            report.designs.push_back(
+                {label, "refine", kept_from(s.space, r.x, r.lambda), r, {}});
+          else
+            report.unconverged.push_back({label, std::move(r)});
           if (options.progress) options.progress("refine", static_cast<double>(++done) / total);
         }
       }

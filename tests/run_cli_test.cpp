@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -109,6 +110,19 @@ TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
   }
   EXPECT_EQ(results[0]["designs"].size(), results[1]["designs"].size());
   EXPECT_TRUE(results[0] == results[1]);
+}
+
+TEST(RunCli, ReplacesAnEarlierRunsTrajectoriesAndKeepsOtherFiles) {
+  const std::string dir = fresh_dir("rerun");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/trajectory_gone_scenario7.csv") << "t\n";
+  std::ofstream(dir + "/notes.txt") << "mine\n";
+  const auto r = run_cli("run " + source_path("problems/sys_h_full.json") + " --out " + dir + "/ --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/trajectory_gone_scenario7.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/notes.txt"));
+  EXPECT_TRUE(fs::exists(dir + "/trajectory_reference_scenario0.csv"));
+  fs::remove_all(dir);
 }
 
 TEST(RunCli, ValidatePrintsTheGridSize) {

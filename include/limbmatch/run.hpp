@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "limbmatch/job.hpp"
@@ -38,6 +39,8 @@ struct RunOptions {
 struct RunReport {
   SearchSummary summary;
   std::vector<ReportedDesign> designs;
+  // Refinement solves that did not converge: (label, report), not designs.
+  std::vector<std::pair<std::string, RefineReport>> unconverged;
   std::vector<SimResult> reference_runs;  // one per verify scenario
   std::vector<PhaseTime> phases;
   bool interrupted = false;               // stopped by SIGINT/SIGTERM
