@@ -1,17 +1,16 @@
 // Enumeration and exact counting on paper 2's Sys H set-up.
 //   CountKinematic1mm/threads:N  exact kinematic count on a 1 mm position grid
 //   BruteForceCount10mm          the same count on a 10 mm grid by a plain loop over
-//                                every position tuple (realize + coefficients + 4x4 solve),
+//                                every position tuple (tests/brute_force.hpp),
 //                                checked against count_solutions
 //   GridMethod                   tolerance grid over every variable (>= 1e9 points)
 #include <benchmark/benchmark.h>
-
-#include <Eigen/Dense>
 #include <tbb/task_arena.h>
 
 #include "limbmatch/count.hpp"
 #include "limbmatch/search.hpp"
 #include "limbmatch/search_json.hpp"
+#include "../tests/brute_force.hpp"  // the test suite's reference enumeration
 
 namespace limbmatch {
 namespace {
@@ -51,35 +50,15 @@ void CountKinematic1mm(benchmark::State& state) {
 }
 BENCHMARK(CountKinematic1mm)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond);
 
-// Independent of enumerate.cpp: masses from the linear system probed through
-// coefficients(realize()), solved by Eigen, checked with admissible().
+// Independent of enumerate.cpp: the test suite's nested-loop brute force
+// (masses from the linear system probed through coefficients(realize()),
+// checked for admissibility) over every position tuple of a 10 mm grid.
 void BruteForceCount10mm(benchmark::State& state) {
   SearchJob job = sys_h_job();
   job.options.position_step = 0.01;
-  const DesignSpace& s = job.space;
   std::uint64_t brute = 0;
   for (auto _ : state) {
-    brute = 0;
-    DesignVector x(8, 0.0);
-    auto adef = [](const Coefficients& c) -> Eigen::Vector4d { return {c.a, c.d, c.e, c.f}; };
-    for (int i0 = 0; i0 <= 40; ++i0)
-      for (int i1 = 0; i1 <= 40; ++i1)
-        for (int i2 = 0; i2 <= 20; ++i2)
-          for (int i3 = 0; i3 <= 40; ++i3) {
-            x = {0, i0 * 0.01, 0, i1 * 0.01, 0, i2 * 0.01, 0, i3 * 0.01};
-            const Eigen::Vector4d base = adef(coefficients(realize(s, x)));
-            Eigen::Matrix4d A;
-            for (int k = 0; k < 4; ++k) {
-              DesignVector y = x;
-              y[2 * k] = 1.0;
-              A.col(k) = adef(coefficients(realize(s, y))) - base;
-            }
-            Eigen::FullPivLU<Eigen::Matrix4d> lu(A);
-            if (lu.rank() < 4) continue;
-            const Eigen::Vector4d m = lu.solve(adef(job.target) - base);
-            for (int k = 0; k < 4; ++k) x[2 * k] = m[k];
-            if (admissible(s, x, kTieTolerance)) ++brute;
-          }
+    brute = test::brute_force_eliminate(job.space, job.target, job.match, 0.01).size();
     benchmark::DoNotOptimize(brute);
   }
   const CountResult c = count_solutions(job.space, job.target, job.match, job.options);
