@@ -59,12 +59,14 @@ void answer_counters(benchmark::State& state, const SimResult& r) {
 
 // One trajectory. Args: path (0 coefficients, 1 bodies), samples (0: only the
 // end points, 1: every 0.01 s with forces and energy), tolerance exponent,
-// stepper (0 Dormand-Prince 5(4), 1 Bulirsch-Stoer).
+// stepper (0 DOP853, 1 Odeint's Dormand-Prince 5(4), 2 Odeint's Bulirsch-Stoer).
 void BM_SwingSysH(benchmark::State& state) {
   const auto path = state.range(0) == 0 ? DynamicsPath::coefficients : DynamicsPath::bodies;
   const double tol = std::pow(10.0, -static_cast<double>(state.range(2)));
   Scenario sc = swing_scenario(tol, state.range(1) == 0 ? 2.0 : 0.01);
-  sc.stepper = state.range(3) == 0 ? StepperKind::dopri5 : StepperKind::bulirsch_stoer;
+  constexpr StepperKind kSteppers[] = {StepperKind::dop853, StepperKind::dopri5,
+                                       StepperKind::bulirsch_stoer};
+  sc.stepper = kSteppers[state.range(3)];
   const SwingSystem sys = swing_system(sys_h(), sc.gravity, path);
   SimWorkspace ws;
   SimResult r;
@@ -77,18 +79,20 @@ void BM_SwingSysH(benchmark::State& state) {
   answer_counters(state, r);
 }
 BENCHMARK(BM_SwingSysH)
-    ->ArgNames({"bodies", "dense", "tol_exp", "bs"})
+    ->ArgNames({"bodies", "dense", "tol_exp", "stepper"})
     ->Args({0, 0, 10, 0})
     ->Args({1, 0, 10, 0})
     ->Args({1, 1, 10, 0})
     ->Args({0, 0, 10, 1})
     ->Args({1, 0, 10, 1})
+    ->Args({0, 0, 10, 2})
+    ->Args({1, 0, 10, 2})
     ->Unit(benchmark::kMicrosecond);
 
 // A tight run (1e-13) for the harness's accuracy check: not a timing claim.
 BENCHMARK(BM_SwingSysH)
     ->Name("BM_SwingSysHTight")
-    ->ArgNames({"bodies", "dense", "tol_exp", "bs"})
+    ->ArgNames({"bodies", "dense", "tol_exp", "stepper"})
     ->Args({1, 0, 13, 0})
     ->Iterations(1)
     ->Unit(benchmark::kMicrosecond);

@@ -35,4 +35,13 @@ JointTorques torques_at(const std::vector<TorqueKnot>& table, double t) {
   return {lo->hip + w * (hi->hip - lo->hip), lo->knee + w * (hi->knee - lo->knee)};
 }
 
+std::string_view to_string(StepperKind kind) {
+  switch (kind) {
+    case StepperKind::dop853: return "dop853";
+    case StepperKind::dopri5: return "dopri5";
+    case StepperKind::bulirsch_stoer: return "bulirsch_stoer";
+  }
+  return "?";
+}
+
 }  // namespace limbmatch

@@ -138,8 +138,11 @@ Scenario parse_scenario(const Json& j, const std::string& path, Diagnostics& dia
                "must lie in [1e-15, 1); got " + format_number(sc.tolerance.absolute));
     rt.finish();
   }
-  const std::string stepper = r.choice("stepper", {"dopri5", "bulirsch_stoer"}, "dopri5");
-  sc.stepper = stepper == "bulirsch_stoer" ? StepperKind::bulirsch_stoer : StepperKind::dopri5;
+  const std::string stepper =
+      r.choice("stepper", {"dop853", "dopri5", "bulirsch_stoer"}, "dop853");
+  sc.stepper = stepper == "bulirsch_stoer" ? StepperKind::bulirsch_stoer
+               : stepper == "dopri5"       ? StepperKind::dopri5
+                                           : StepperKind::dop853;
   if (const Json* stop = r.member("stop", false)) {
     ObjectReader rs(*stop, r.path("stop"), diag);
     sc.stop.first_contact = rs.boolean("first_contact", false);
@@ -186,7 +189,7 @@ Json scenario_to_json(const Scenario& sc) {
     j["surfaces"].push_back(o);
   }
   j["tolerance"] = {{"relative", sc.tolerance.relative}, {"absolute", sc.tolerance.absolute}};
-  j["stepper"] = sc.stepper == StepperKind::bulirsch_stoer ? "bulirsch_stoer" : "dopri5";
+  j["stepper"] = to_string(sc.stepper);
   j["stop"] = {{"first_contact", sc.stop.first_contact},
                {"after_events", sc.stop.after_events}};
   j["max_events"] = sc.max_events;

@@ -7,12 +7,15 @@
 #include <exception>
 #include <limits>
 #include <optional>
+#include <type_traits>
 
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint/stepper/bulirsch_stoer_dense_out.hpp>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+
+#include "limbmatch/dop853.hpp"
 
 namespace limbmatch {
 
@@ -55,26 +58,6 @@ SwingSystem swing_system(const Limb& limb, double gravity, DynamicsPath path) {
 SwingState initial_state(const InitialState& init) {
   return {init.hip, init.hip - init.knee, init.hip_rate, init.hip_rate - init.knee_rate};
 }
-
-struct SimBuffers {
-  using Dopri = odeint::runge_kutta_dopri5<State>;
-  using Controlled = odeint::controlled_runge_kutta<Dopri>;
-  using DenseDopri = odeint::dense_output_runge_kutta<Controlled>;
-  using DenseBS = odeint::bulirsch_stoer_dense_out<State>;
-
-  std::optional<DenseDopri> dopri;
-  std::optional<DenseBS> bs;
-  Tolerance bs_tolerance;
-  double bs_max_step = 0.0;
-  std::vector<double> g0;  // guard values at the start of the current step
-  std::vector<double> gd0; // and their rates
-  std::vector<double> g1, gd1;  // the same at the end of the step
-};
-
-SimWorkspace::SimWorkspace() : buffers(std::make_unique<SimBuffers>()) {}
-SimWorkspace::~SimWorkspace() = default;
-SimWorkspace::SimWorkspace(SimWorkspace&&) noexcept = default;
-SimWorkspace& SimWorkspace::operator=(SimWorkspace&&) noexcept = default;
 
 namespace {
 
@@ -155,6 +138,32 @@ struct Rhs {
   }
 };
 
+}  // namespace
+
+struct SimBuffers {
+  using Dop853Stepper = Dop853<4, Rhs>;
+  using Dopri = odeint::runge_kutta_dopri5<State>;
+  using Controlled = odeint::controlled_runge_kutta<Dopri>;
+  using DenseDopri = odeint::dense_output_runge_kutta<Controlled>;
+  using DenseBS = odeint::bulirsch_stoer_dense_out<State>;
+
+  std::optional<Dop853Stepper> dop853;
+  std::optional<DenseDopri> dopri;
+  std::optional<DenseBS> bs;
+  Tolerance bs_tolerance;
+  double bs_max_step = 0.0;
+  std::vector<double> g0;  // guard values at the start of the current step
+  std::vector<double> gd0; // and their rates
+  std::vector<double> g1, gd1;  // the same at the end of the step
+};
+
+SimWorkspace::SimWorkspace() : buffers(std::make_unique<SimBuffers>()) {}
+SimWorkspace::~SimWorkspace() = default;
+SimWorkspace::SimWorkspace(SimWorkspace&&) noexcept = default;
+SimWorkspace& SimWorkspace::operator=(SimWorkspace&&) noexcept = default;
+
+namespace {
+
 struct GuardValue {
   double g = 0.0;   // > 0 clear of the event
   double gd = 0.0;  // its rate (unused for the unlock guard)
@@ -185,6 +194,12 @@ class Driver {
     const Vec2 p(l1 * s1 + l2 * s2, -l1 * c1 - l2 * c2);
     const Vec2 v(l1 * x[2] * c1 + l2 * x[3] * c2, l1 * x[2] * s1 + l2 * x[3] * s2);
     return {surface_gap(s, p), s.normal.dot(v)};
+  }
+  // The first trial step of a start or a restart after an event: DOP853
+  // chooses its own from the new state (the dynamics change at an event, so
+  // the last step's size is a poor guess); Odeint's steppers take dt.
+  static double first_step(double dt) {
+    return std::is_same_v<Dense, SimBuffers::Dop853Stepper> ? 0.0 : dt;
   }
   bool guard_active(int i) const { return i > 0 || sc_.knee_lock; }
   int guard_count() const { return 1 + static_cast<int>(sc_.surfaces.size()); }
@@ -287,6 +302,7 @@ class Driver {
   void apply_unlock() {
     const State before = x_;
     locked_ = false;
+    released_at_ = t_;
     record(EventKind::knee_unlock, -1, before, true, energy(x_));
   }
 
@@ -346,7 +362,9 @@ class Driver {
           };
           // Closing, or at rest at full extension with the free knee pushed
           // into hyperextension: the stop engages.
-          if (kappa <= kAtZero && (rate < -kApproach || (rate <= kApproach && !flexing()))) {
+          if (kappa <= kAtZero &&
+              (rate < -kApproach ||
+               (released_at_ != t_ && rate <= kApproach && !flexing()))) {
             apply_lock();
             acted = true;
           }
@@ -441,6 +459,11 @@ class Driver {
   double t_ = 0.0;
   bool locked_ = false;
   bool stopped_ = false;
+  // When the unlock rule last released the knee [s]. At that instant only a
+  // closing knee locks it again: at kappa = kappa' = 0 the free kappa'' and
+  // the unlock rule's are one number computed two ways, and round-off must
+  // not turn their two sign tests into a lock-unlock loop.
+  double released_at_ = -std::numeric_limits<double>::infinity();
   long next_sample_ = 0;
   long last_sample_ = 0;
 };
@@ -479,7 +502,7 @@ void Driver<Dense>::run() {
   settle();
 
   double dt = std::min(sc_.max_step, 1e-3);
-  stepper_.initialize(x_, t_, dt);
+  stepper_.initialize(x_, t_, first_step(dt));
   refresh_guards();
   const double T = sc_.duration;
   while (!stopped_) {
@@ -531,7 +554,7 @@ void Driver<Dense>::run() {
       settle();
       if (stopped_) break;
       dt = std::min(sc_.max_step, std::max(stepper_.current_time_step(), 1e-6));
-      stepper_.initialize(x_, t_, dt);
+      stepper_.initialize(x_, t_, first_step(dt));
       refresh_guards();
       continue;
     }
@@ -565,7 +588,10 @@ void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, S
   SimBuffers& buf = *ws.buffers;
   // Odeint's step test with the dt |dx/dt| term off: |err_i| <= atol + rtol |x_i|.
   const double atol = sc.tolerance.absolute, rtol = sc.tolerance.relative;
-  if (sc.stepper == StepperKind::dopri5) {
+  if (sc.stepper == StepperKind::dop853) {
+    buf.dop853.emplace(atol, rtol, sc.max_step);
+    Driver<SimBuffers::Dop853Stepper>(system, sc, buf, result, *buf.dop853).run();
+  } else if (sc.stepper == StepperKind::dopri5) {
     buf.dopri.emplace(SimBuffers::Controlled(
         SimBuffers::Controlled::error_checker_type(atol, rtol, 1.0, 0.0),
         SimBuffers::Controlled::step_adjuster_type(sc.max_step)));

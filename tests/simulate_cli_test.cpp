@@ -62,7 +62,7 @@ TEST(SimulateCli, SysHSwingPrintsSamplesAndEvents) {
   EXPECT_TRUE(contact);
   // The resolved scenario echoes every default.
   EXPECT_EQ(j.at("scenario").at("max_events"), 100);
-  EXPECT_EQ(j.at("scenario").at("stepper"), "dopri5");
+  EXPECT_EQ(j.at("scenario").at("stepper"), "dop853");
 }
 
 TEST(SimulateCli, CsvHasAHeaderAndOneRowPerSample) {

@@ -82,18 +82,48 @@ TEST(Simulate, FreeSwingConservesEnergyOver20Seconds) {
   }
 }
 
-TEST(Simulate, BulirschStoerAgreesWithDormandPrince) {
+TEST(Simulate, TheThreeSteppersAgree) {
   Scenario sc = toe_off(0.5);
+  sc.stepper = StepperKind::dop853;
   const SimResult a = simulate(test::sys_h(), sc, DynamicsPath::coefficients);
-  sc.stepper = StepperKind::bulirsch_stoer;
-  const SimResult b = simulate(test::sys_h(), sc, DynamicsPath::coefficients);
-  ASSERT_EQ(a.events.size(), b.events.size());
-  // Both integrate to 1e-10 through the same events: 1e-8 rad allows for the
-  // event times' ~1e-11 s errors multiplied by the impacts' rate jumps.
-  for (std::size_t i = 0; i < a.events.size(); ++i) EXPECT_NEAR(a.events[i].t, b.events[i].t, 1e-8);
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  for (std::size_t i = 0; i < a.samples.size(); ++i)
-    EXPECT_NEAR(a.samples[i].state.theta1, b.samples[i].state.theta1, 1e-8);
+  for (const auto other : {StepperKind::dopri5, StepperKind::bulirsch_stoer}) {
+    sc.stepper = other;
+    const SimResult b = simulate(test::sys_h(), sc, DynamicsPath::coefficients);
+    ASSERT_EQ(a.events.size(), b.events.size()) << to_string(other);
+    // All integrate to 1e-10 through the same events: 1e-8 rad allows for the
+    // event times' ~1e-11 s errors multiplied by the impacts' rate jumps.
+    for (std::size_t i = 0; i < a.events.size(); ++i) {
+      EXPECT_EQ(a.events[i].kind, b.events[i].kind);
+      EXPECT_NEAR(a.events[i].t, b.events[i].t, 1e-8);
+    }
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    for (std::size_t i = 0; i < a.samples.size(); ++i)
+      EXPECT_NEAR(a.samples[i].state.theta1, b.samples[i].state.theta1, 1e-8);
+  }
+}
+
+// A kinematic twin of Sys H whose locked leg swings back through the
+// vertical exactly where the unlock rule releases the knee (theta1 = 0 to
+// the last bit): there the free kappa'' is exactly 0 while the unlock rule's
+// is a round-off positive, and the knee must stay released instead of
+// locking and unlocking until the event cap.
+TEST(Simulate, AReleasedKneeIsNotRelockedAtTheSameInstant) {
+  Limb twin;
+  twin.thigh = {0.6, {{4.000000000000014, 0.05}, {6.125000000000001, 0.4}}, {}};
+  twin.shank = {0.5, {{0.7500000000000008, 0.2}, {1.999999999999998, 0.25}}, {}};
+  Scenario sc;
+  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
+  sc.duration = 1.5;
+  sc.sample_interval = 0.005;
+  sc.surfaces.push_back(make_wall(0.3, 0.0, KneeImpact::rigid));
+  for (const auto stepper : {StepperKind::dop853, StepperKind::dopri5}) {
+    sc.stepper = stepper;
+    const SimResult r = simulate(twin, sc, DynamicsPath::bodies);
+    ASSERT_EQ(r.status, SimStatus::completed) << to_string(stepper) << ": " << r.message;
+    ASSERT_EQ(r.events.size(), 5u) << to_string(stepper);
+    EXPECT_EQ(r.events[4].kind, EventKind::knee_unlock);
+    EXPECT_NEAR(r.events[4].t, 0.88242111645, 1e-10);
+  }
 }
 
 TEST(Simulate, KneeLockConservesHipAngularMomentumAndLosesEnergy) {
@@ -215,7 +245,8 @@ TEST(Simulate, ContactTimeMatchesTheEllipticIntegral) {
   sc.surfaces = {make_ground(-h * std::cos(theta_c))};
   sc.stop.first_contact = true;
   for (const auto path : {DynamicsPath::coefficients, DynamicsPath::bodies}) {
-    for (const auto stepper : {StepperKind::dopri5, StepperKind::bulirsch_stoer}) {
+    for (const auto stepper :
+         {StepperKind::dop853, StepperKind::dopri5, StepperKind::bulirsch_stoer}) {
       sc.stepper = stepper;
       const SimResult r = simulate(limb, sc, path);
       ASSERT_EQ(r.status, SimStatus::first_contact) << r.message;
@@ -228,7 +259,7 @@ TEST(Simulate, ContactTimeMatchesTheEllipticIntegral) {
       // Location is 1e-12 s on the interpolant, whose own error at tolerance
       // 1e-10 is ~1e-11 s (DEPENDENCIES.md); measured: 3e-12 s (dopri5),
       // 5e-14 s (Bulirsch-Stoer).
-      EXPECT_NEAR(c.t, t_exact, 2e-11);
+      EXPECT_NEAR(c.t, t_exact, 2e-11) << to_string(stepper) << " " << c.t - t_exact;
       EXPECT_NEAR(r.end_time, c.t, 0.0);
     }
   }
@@ -451,11 +482,15 @@ void* operator new(std::size_t n) {
 namespace limbmatch {
 namespace {
 
-// The default stepper. (Odeint 1.74's Bulirsch-Stoer allocates two small
-// vectors inside every step attempt: outside limbmatch's control.)
+// DOP853 and Odeint's Dormand-Prince. (Odeint 1.74's Bulirsch-Stoer
+// allocates two small vectors inside every step attempt: outside limbmatch's
+// control.)
 TEST(Simulate, AWarmWorkspaceDoesNotAllocate) {
-  for (const auto path : {DynamicsPath::coefficients, DynamicsPath::bodies}) {
-    const Scenario sc = toe_off(0.5);
+  for (const auto& [path, stepper] : {std::pair{DynamicsPath::coefficients, StepperKind::dop853},
+                                     std::pair{DynamicsPath::bodies, StepperKind::dop853},
+                                     std::pair{DynamicsPath::bodies, StepperKind::dopri5}}) {
+    Scenario sc = toe_off(0.5);
+    sc.stepper = stepper;
     const SwingSystem sys = swing_system(test::sys_h(), sc.gravity, path);
     SimWorkspace ws;
     SimResult r;

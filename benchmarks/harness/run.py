@@ -170,16 +170,20 @@ def python_json(args, timeout=3600):
 # ---------------------------------------------------------------- paired rounds
 
 
-SWING_FILTER = "^BM_SwingSysH/bodies:[01]/dense:0/tol_exp:10/bs:[01]$"
+SWING_FILTER = "^BM_SwingSysH/bodies:[01]/dense:0/tol_exp:10/stepper:[012]$"
 # Benchmark name -> variant label.
-SWING_VARIANTS = {"bodies:0/dense:0/tol_exp:10/bs:0": "coefficients",
-                  "bodies:1/dense:0/tol_exp:10/bs:0": "bodies",
-                  "bodies:0/dense:0/tol_exp:10/bs:1": "coefficients_bs",
-                  "bodies:1/dense:0/tol_exp:10/bs:1": "bodies_bs"}
-SWING_LABELS = {"coefficients": "coefficient path, Dormand–Prince 5(4)",
-                "bodies": "body path, Dormand–Prince 5(4)",
-                "coefficients_bs": "coefficient path, Bulirsch–Stoer",
-                "bodies_bs": "body path, Bulirsch–Stoer"}
+SWING_VARIANTS = {"bodies:0/dense:0/tol_exp:10/stepper:0": "coefficients",
+                  "bodies:1/dense:0/tol_exp:10/stepper:0": "bodies",
+                  "bodies:0/dense:0/tol_exp:10/stepper:1": "coefficients_dopri5",
+                  "bodies:1/dense:0/tol_exp:10/stepper:1": "bodies_dopri5",
+                  "bodies:0/dense:0/tol_exp:10/stepper:2": "coefficients_bs",
+                  "bodies:1/dense:0/tol_exp:10/stepper:2": "bodies_bs"}
+SWING_LABELS = {"coefficients": "coefficient path, DOP853",
+                "bodies": "body path, DOP853",
+                "coefficients_dopri5": "coefficient path, Odeint Dormand–Prince 5(4)",
+                "bodies_dopri5": "body path, Odeint Dormand–Prince 5(4)",
+                "coefficients_bs": "coefficient path, Odeint Bulirsch–Stoer",
+                "bodies_bs": "body path, Odeint Bulirsch–Stoer"}
 REFINE_FILTER = "^BM_RefineMinMassSlsqp$"
 COUNT_STEPS = [(5000, 0.005, 3), (2000, 0.002, 1)]  # (um, m, numpy repeats)
 

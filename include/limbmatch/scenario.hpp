@@ -3,6 +3,7 @@
 // boundary (scenario_json.hpp) validates it, the simulator trusts it.
 #pragma once
 
+#include <string_view>
 #include <vector>
 
 #include "limbmatch/dynamics.hpp"
@@ -46,16 +47,21 @@ inline double surface_gap(const Surface& s, const Vec2& foot) {
 }
 
 struct Tolerance {
-  // Odeint's step test: |err_i| <= absolute + relative |x_i| on every
-  // component of (theta1, phi, theta1', phi') (the dt |dx/dt| term is off).
+  // The local error test on (theta1, phi, theta1', phi'), with
+  // sc_i = absolute + relative |x_i|: dop853 takes the RMS of err_i / sc_i
+  // (|x_i| the larger of the step's two ends), as Hairer's DOP853 and scipy
+  // do; dopri5 and bulirsch_stoer take Odeint's max_i |err_i| / sc_i (the
+  // dt |dx/dt| term off). Below 1 is accepted.
   double relative = 1e-10;  // > 0
   double absolute = 1e-10;  // > 0
 };
 
 enum class StepperKind {
-  dopri5,          // controlled Dormand-Prince 5(4) with its dense output (default)
-  bulirsch_stoer,  // Bulirsch-Stoer with dense output: high order, for tight tolerances
+  dop853,          // Dormand-Prince 8(5,3) with 7th-order dense output (default)
+  dopri5,          // Odeint's controlled Dormand-Prince 5(4) with its dense output
+  bulirsch_stoer,  // Odeint's Bulirsch-Stoer with dense output, for tight tolerances
 };
+std::string_view to_string(StepperKind kind);
 
 struct StopConditions {
   bool first_contact = false;  // stop after the first foot contact
@@ -78,7 +84,7 @@ struct Scenario {
   bool knee_lock = true;         // a stop at full extension (kappa >= 0)
   std::vector<Surface> surfaces;
   Tolerance tolerance;
-  StepperKind stepper = StepperKind::dopri5;
+  StepperKind stepper = StepperKind::dop853;
   StopConditions stop;
   int max_events = 100;   // cap on events [count], >= 1: reached = chattering, reported
   double max_step = 0.05; // largest integration step [s], > 0 (bounds what one step can hide)

@@ -1,13 +1,14 @@
 // The hybrid swing (MODEL.md "Events"): free double pendulum, knee lock
 // (plastic impact), knee unlock by the complementarity rule, and foot impacts
-// on half-plane surfaces with restitution. Integrated with Boost.Odeint; every
-// event is located by root finding (toms748) on the dense output to 1e-12 s.
+// on half-plane surfaces with restitution. Integrated with DOP853 (default,
+// dop853.hpp) or Boost.Odeint's steppers; every event is located by root
+// finding (toms748) on the dense output to 1e-12 s.
 //
 // For repeated runs (parallel verification): build one SwingSystem, share it
 // read-only, give each worker its own SimWorkspace and SimResult; after the
-// first run nothing in the integration loop allocates (with the default
-// dopri5 stepper; Odeint's Bulirsch-Stoer allocates two small vectors per step
-// attempt inside Boost), and the result does not depend on which worker ran it.
+// first run nothing in the integration loop allocates (with dop853 or dopri5;
+// Odeint's Bulirsch-Stoer allocates two small vectors per step attempt inside
+// Boost), and the result does not depend on which worker ran it.
 #pragma once
 
 #include <memory>
