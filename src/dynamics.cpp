@@ -29,13 +29,15 @@ Vec2 generalized_forces(const JointTorques& tau) { return {tau.hip + tau.knee, -
 Vec2 free_accelerations(const SwingModel& m, const Vec2& q, const Vec2& qd,
                         const JointTorques& tau) {
   const Coefficients& c = m.coeffs;
-  const double kappa = q[0] - q[1];
-  const double cs = std::cos(kappa), sn = std::sin(kappa);
+  // Two sine-cosine pairs give the knee's too (this is the integrator's
+  // right-hand side; the trigonometry is most of its cost).
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
+  const double sn = s1 * c2 - c1 * s2, cs = c1 * c2 + s1 * s2;  // of kappa = theta1 - phi
   // Right-hand side Q - C - G, then the 2x2 solve by Cramer's rule (det > 0
   // for every physical leg: f a - b^2 c^2 >= f a - b^2 > 0 by Cauchy-Schwarz).
-  const double r1 = tau.hip + tau.knee - c.b * sn * qd[1] * qd[1] -
-                    m.gravity * c.e * std::sin(q[0]);
-  const double r2 = -tau.knee + c.b * sn * qd[0] * qd[0] - m.gravity * c.d * std::sin(q[1]);
+  const double r1 = tau.hip + tau.knee - c.b * sn * qd[1] * qd[1] - m.gravity * c.e * s1;
+  const double r2 = -tau.knee + c.b * sn * qd[0] * qd[0] - m.gravity * c.d * s2;
   const double bc = c.b * cs;
   const double det = c.f * c.a - bc * bc;
   return {(c.a * r1 - bc * r2) / det, (c.f * r2 - bc * r1) / det};
