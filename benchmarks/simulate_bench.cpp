@@ -37,9 +37,11 @@ void BM_SysHSwing(benchmark::State& state, DynamicsPath path, StepperKind steppe
   state.counters["steps_per_swing"] = static_cast<double>(result.steps);
   state.counters["events"] = static_cast<double>(result.events.size());
 }
-BENCHMARK_CAPTURE(BM_SysHSwing, coefficients, DynamicsPath::coefficients, StepperKind::dopri5)
+BENCHMARK_CAPTURE(BM_SysHSwing, coefficients, DynamicsPath::coefficients, StepperKind::dop853)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_SysHSwing, bodies, DynamicsPath::bodies, StepperKind::dopri5)
+BENCHMARK_CAPTURE(BM_SysHSwing, bodies, DynamicsPath::bodies, StepperKind::dop853)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SysHSwing, bodies_dopri5, DynamicsPath::bodies, StepperKind::dopri5)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SysHSwing, bodies_bulirsch_stoer, DynamicsPath::bodies,
                   StepperKind::bulirsch_stoer)
