@@ -201,18 +201,23 @@ void problem_objective_gradient(const DesignProblem& p, const double* x, double*
   }
 }
 
-void problem_constraints(const DesignProblem& p, const double* x, double* c) {
+void problem_equalities(const DesignProblem& p, const double* x, double* c) {
   const double mu = p.has_lambda ? x[p.variable_count - 1] : 1.0;
-  std::size_t row = 0;
-  for (const CoefficientEquality& eq : p.equalities) {
+  for (std::size_t row = 0; row < p.equalities.size(); ++row) {
+    const CoefficientEquality& eq = p.equalities[row];
     double v = eq.constant;
     for (const ProblemMass& pm : p.masses) {
       const auto [m, r] = mass_term(pm, x);
       const double* w = eq.weights[pm.on_shank ? 1 : 0];
       v += m * (w[0] + r * (w[1] + r * w[2]));
     }
-    c[row++] = (v - (eq.proportional ? mu : 1.0) * eq.target) / eq.scale;
+    c[row] = (v - (eq.proportional ? mu : 1.0) * eq.target) / eq.scale;
   }
+}
+
+void problem_constraints(const DesignProblem& p, const double* x, double* c) {
+  problem_equalities(p, x, c);
+  std::size_t row = p.equalities.size();
   for (const LinkInequality& g : p.inequalities) {
     double s = 0.0;
     for (std::size_t v : g.vars) s += x[v];
@@ -220,11 +225,11 @@ void problem_constraints(const DesignProblem& p, const double* x, double* c) {
   }
 }
 
-void problem_jacobian(const DesignProblem& p, const double* x, double* jac) {
+void problem_equality_jacobian(const DesignProblem& p, const double* x, double* jac) {
   const std::size_t n = p.variable_count;
-  std::fill(jac, jac + p.constraint_count() * n, 0.0);
-  std::size_t row = 0;
-  for (const CoefficientEquality& eq : p.equalities) {
+  std::fill(jac, jac + p.equalities.size() * n, 0.0);
+  for (std::size_t row = 0; row < p.equalities.size(); ++row) {
+    const CoefficientEquality& eq = p.equalities[row];
     double* J = jac + row * n;
     for (const ProblemMass& pm : p.masses) {
       const auto [m, r] = mass_term(pm, x);
@@ -234,8 +239,14 @@ void problem_jacobian(const DesignProblem& p, const double* x, double* jac) {
       for (std::size_t v : pm.position_vars) J[v] += dr;
     }
     if (eq.proportional) J[n - 1] = -eq.target / eq.scale;
-    ++row;
   }
+}
+
+void problem_jacobian(const DesignProblem& p, const double* x, double* jac) {
+  const std::size_t n = p.variable_count;
+  problem_equality_jacobian(p, x, jac);
+  std::size_t row = p.equalities.size();
+  std::fill(jac + row * n, jac + p.constraint_count() * n, 0.0);
   for (const LinkInequality& g : p.inequalities) {
     for (std::size_t v : g.vars) jac[row * n + v] += 1.0 / g.length;
     ++row;

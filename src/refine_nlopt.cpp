@@ -18,7 +18,6 @@ namespace {
 struct Context {
   const DesignProblem* p = nullptr;
   int evaluations = 0;
-  std::vector<double> c, jac;  // scratch for all constraints
 };
 
 double objective_cb(unsigned n, const double* x, double* grad, void* data) {
@@ -29,42 +28,37 @@ double objective_cb(unsigned n, const double* x, double* grad, void* data) {
   return problem_objective(*ctx->p, x);
 }
 
-// Equalities: the scaled residuals themselves.
+// Equalities: the scaled residuals themselves, written straight into NLopt's
+// arrays (its m x n row-major gradient is the equality Jacobian's layout).
 void equality_cb(unsigned m, double* result, unsigned n, const double* x, double* grad,
                  void* data) {
-  auto* ctx = static_cast<Context*>(data);
-  problem_constraints(*ctx->p, x, ctx->c.data());
-  std::copy(ctx->c.begin(), ctx->c.begin() + m, result);
-  if (grad) {
-    problem_jacobian(*ctx->p, x, ctx->jac.data());
-    std::copy(ctx->jac.begin(), ctx->jac.begin() + static_cast<std::ptrdiff_t>(m) * n, grad);
-  }
+  const DesignProblem& p = *static_cast<Context*>(data)->p;
+  (void)m;
+  (void)n;
+  problem_equalities(p, x, result);
+  if (grad) problem_equality_jacobian(p, x, grad);
 }
 
 // Inequalities in NLopt's form g <= 0: for each link constraint with a finite
 // upper bound, g = s - hi; with a finite lower bound, g = lo - s (scaled).
+// They are linear, so they are evaluated here without the equalities.
 struct InequalityRow {
-  std::size_t constraint;  // row in problem_constraints
-  double bound;            // scaled bound
-  double sign;             // +1: s - bound, -1: bound - s
-};
-
-struct InequalityContext {
-  Context* base = nullptr;
-  std::vector<InequalityRow> rows;
+  const LinkInequality* g;  // the link constraint
+  double bound;             // scaled bound
+  double sign;              // +1: s - bound, -1: bound - s
 };
 
 void inequality_cb(unsigned m, double* result, unsigned n, const double* x, double* grad,
                    void* data) {
-  auto* ic = static_cast<InequalityContext*>(data);
-  Context* ctx = ic->base;
-  problem_constraints(*ctx->p, x, ctx->c.data());
-  if (grad) problem_jacobian(*ctx->p, x, ctx->jac.data());
+  const auto& rows = *static_cast<const std::vector<InequalityRow>*>(data);
+  if (grad) std::fill(grad, grad + static_cast<std::size_t>(m) * n, 0.0);
   for (unsigned i = 0; i < m; ++i) {
-    const InequalityRow& row = ic->rows[i];
-    result[i] = row.sign * (ctx->c[row.constraint] - row.bound);
+    const InequalityRow& row = rows[i];
+    double s = 0.0;
+    for (std::size_t v : row.g->vars) s += x[v];
+    result[i] = row.sign * (s / row.g->length - row.bound);
     if (grad)
-      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = row.sign * ctx->jac[row.constraint * n + j];
+      for (std::size_t v : row.g->vars) grad[i * n + v] += row.sign / row.g->length;
   }
 }
 
@@ -99,18 +93,14 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
   try {
     Context ctx;
     ctx.p = &problem;
-    ctx.c.resize(problem.constraint_count());
-    ctx.jac.resize(problem.constraint_count() * n);
-    InequalityContext ictx;
-    ictx.base = &ctx;
-    for (std::size_t i = 0; i < problem.inequalities.size(); ++i) {
-      const LinkInequality& g = problem.inequalities[i];
-      const std::size_t row = problem.equalities.size() + i;
-      if (std::isfinite(g.hi)) ictx.rows.push_back({row, g.hi / g.length, 1.0});
-      if (std::isfinite(g.lo)) ictx.rows.push_back({row, g.lo / g.length, -1.0});
+    std::vector<InequalityRow> rows;
+    for (const LinkInequality& g : problem.inequalities) {
+      if (std::isfinite(g.hi)) rows.push_back({&g, g.hi / g.length, 1.0});
+      if (std::isfinite(g.lo)) rows.push_back({&g, g.lo / g.length, -1.0});
     }
     const unsigned meq = static_cast<unsigned>(problem.equalities.size());
-    const unsigned mineq = static_cast<unsigned>(ictx.rows.size());
+    const unsigned mineq = static_cast<unsigned>(rows.size());
+    std::vector<double> residuals(meq);
     const std::vector<double> eq_tol(meq, options.equality_tolerance);
     // Inequalities are in metres / link length: the same relative tolerance.
     const std::vector<double> ineq_tol(mineq, options.equality_tolerance);
@@ -124,7 +114,7 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
     check(nlopt_set_min_objective(opt, objective_cb, &ctx));
     check(nlopt_add_equality_mconstraint(opt, meq, equality_cb, &ctx, eq_tol.data()));
     if (mineq > 0)
-      check(nlopt_add_inequality_mconstraint(opt, mineq, inequality_cb, &ictx, ineq_tol.data()));
+      check(nlopt_add_inequality_mconstraint(opt, mineq, inequality_cb, &rows, ineq_tol.data()));
     check(nlopt_set_ftol_rel(opt, options.objective_tolerance));
     check(nlopt_set_maxeval(opt, cobyla ? options.max_evaluations_derivative_free
                                         : options.max_iterations));
@@ -154,9 +144,9 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
       out.message = nlopt_result_to_string(r);
       if (const char* err = nlopt_get_errmsg(opt)) out.message += std::string(": ") + err;
       if (out.status != RefineStatus::converged || ctx.evaluations >= budget) break;
-      problem_constraints(problem, out.x.data(), ctx.c.data());
+      problem_equalities(problem, out.x.data(), residuals.data());
       double worst = 0.0;
-      for (unsigned i = 0; i < meq; ++i) worst = std::max(worst, std::abs(ctx.c[i]));
+      for (double c : residuals) worst = std::max(worst, std::abs(c));
       if (worst <= options.equality_tolerance) break;
       nlopt_set_maxeval(opt, budget - ctx.evaluations);
     }

@@ -179,6 +179,29 @@ TEST(DesignProblem, GradientsMatchFiniteDifferences) {
   }
 }
 
+// The equality-only functions (what the NLopt adapter calls) are the leading
+// rows of the full ones, exactly, and write nothing past their own rows.
+TEST(DesignProblem, EqualityFunctionsAreTheLeadingRows) {
+  std::mt19937 rng(19);
+  constexpr double kSentinel = 12345.0;
+  for (const Case& c : cases()) {
+    const DesignProblem p = make_design_problem(c.space, kTarget, c.match, {});
+    const std::size_t n = p.variable_count, m = p.constraint_count(), me = p.equalities.size();
+    for (int trial = 0; trial < 5; ++trial) {
+      const auto x = random_point(p, rng);
+      std::vector<double> all(m), jac(m * n), eq(me + 1, kSentinel), eq_jac(me * n + 1, kSentinel);
+      problem_constraints(p, x.data(), all.data());
+      problem_jacobian(p, x.data(), jac.data());
+      problem_equalities(p, x.data(), eq.data());
+      problem_equality_jacobian(p, x.data(), eq_jac.data());
+      for (std::size_t i = 0; i < me; ++i) EXPECT_EQ(eq[i], all[i]) << c.name << " row " << i;
+      for (std::size_t k = 0; k < me * n; ++k) EXPECT_EQ(eq_jac[k], jac[k]) << c.name << " entry " << k;
+      EXPECT_EQ(eq[me], kSentinel) << c.name;
+      EXPECT_EQ(eq_jac[me * n], kSentinel) << c.name;
+    }
+  }
+}
+
 TEST(DesignProblem, LagrangianHessianMatchesFiniteDifferences) {
   std::mt19937 rng(17);
   for (const Case& c : cases()) {

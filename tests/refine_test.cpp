@@ -180,6 +180,38 @@ TEST(SysHRefineClosest, SlsqpAndIpoptAgree) {
   }
 }
 
+// Closest to designs whose outer mass lies past the end of its link (each
+// variable within its own range): the link constraint l1a + l1b <= l1 (first
+// case) or l2a + l2b <= l2 (second) is active at the optimum, so SLSQP's
+// inequality rows (value, sign and gradient) decide it. Ipopt evaluates the
+// same constraint through problem_constraints, independently of them.
+TEST(SysHRefineClosest, LinkConstraintActive) {
+  const DesignSpace space = sys_h_space();
+  const DesignVector sys_h{4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};
+  const struct {
+    DesignVector target;
+    std::size_t position;  // index of l1a (thigh) or l2a (shank); its offset is 2 further
+    double length;
+  } cases[] = {{{6.0, 0.3, 1.0, 0.4, 2.0, 0.1, 1.5, 0.2}, 1, 0.6},
+               {{4.0, 0.2, 3.5, 0.2, 2.0, 0.2, 1.5, 0.4}, 5, 0.5}};
+  for (const auto& c : cases) {
+    const Objective obj{ObjectiveKind::closest, c.target};
+    const RefineReport s = refine(space, kTarget, {}, obj, sys_h, Solver::nlopt_slsqp, {});
+    const RefineReport i = refine(space, kTarget, {}, obj, sys_h, Solver::ipopt, {});
+    expect_feasible(s, "SLSQP");
+    expect_feasible(i, "Ipopt");
+    const double reach = s.x[c.position] + s.x[c.position + 2];
+    std::printf("[ measured ] closest past the end of the link: SLSQP %.12g (outer mass at %.12g m "
+                "of %.2g m, %d evaluations), Ipopt %.12g\n",
+                s.objective, reach, c.length, s.evaluations, i.objective);
+    // Active: the outer mass sits at the joint, to the feasibility tolerance
+    // (Ipopt, an interior method, ends within ~its tol inside).
+    EXPECT_NEAR(reach, c.length, 1e-9);
+    EXPECT_NEAR(i.x[c.position] + i.x[c.position + 2], c.length, 1e-7);
+    EXPECT_LE(std::abs(s.objective - i.objective), 1e-8 * std::max(1.0, i.objective));
+  }
+}
+
 // A thigh with a socket (1.5 kg point mass at 0.1 m) and a residual-limb
 // segment: lambda is a real design variable.
 DesignSpace socket_space() {

@@ -89,6 +89,11 @@ void problem_objective_gradient(const DesignProblem& p, const double* x, double*
 void problem_constraints(const DesignProblem& p, const double* x, double* c);
 // Dense row-major Jacobian, constraint_count x variable_count.
 void problem_jacobian(const DesignProblem& p, const double* x, double* jac);
+// The equalities alone (the leading rows of the two above), for solvers that
+// take equalities and inequalities apart: c[0..equalities.size()) and the
+// equalities.size() x variable_count row-major Jacobian.
+void problem_equalities(const DesignProblem& p, const double* x, double* c);
+void problem_equality_jacobian(const DesignProblem& p, const double* x, double* jac);
 // Dense symmetric Hessian of sigma * objective + sum_j mult[j] * c_j,
 // variable_count x variable_count, row-major.
 void problem_lagrangian_hessian(const DesignProblem& p, const double* x, double sigma,
