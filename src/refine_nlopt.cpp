@@ -123,6 +123,14 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
       nlopt_destroy(opt);
       return out;
     }
+    // The variables are passed in their own units, unscaled. Mapping each onto
+    // its range, or rescaling the objective, was measured over the 470
+    // brute-force grid starts of tests/refine_test.cpp: no choice lowered the
+    // minimum-mass evaluations robustly (mean 65 unscaled, 89 range-scaled),
+    // and some cost optima of other objectives. What costs the iterations is
+    // SLSQP's L1 line search, which cuts the steps towards the degenerate
+    // minimum (a mass driven to 0 along a curved manifold on which the mass
+    // barely changes), not its quasi-Newton start.
     // SLSQP's linearisation cannot move a position whose mass sits exactly at
     // 0 (every derivative with respect to it vanishes there), so it stalls at
     // such degenerate vertices, which grid designs often are. Start it a
