@@ -150,8 +150,8 @@ class Dop853 {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr double kSafety = 0.9, kMinFactor = 0.2, kMaxFactor = 10.0;
 
-  // err^(-1/8) of the step-size rule (1 / (8th-order error estimate + 1)),
-  // by three square roots: a tenth of std::pow's cost, equal to round-off.
+  // err^(-1/8) of the step-size rule (the error estimate has order 7), by
+  // three square roots: cheaper than std::pow, equal to round-off.
   static double inverse_eighth_root(double err) { return 1.0 / std::sqrt(std::sqrt(std::sqrt(err))); }
 
   // x0 + h sum_j W[j] k[j] over the nonzero weights of a tableau row; the
