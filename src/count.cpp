@@ -10,39 +10,34 @@ namespace limbmatch {
 
 std::uint64_t count_interval_hits(const std::vector<Range>& intervals,
                                   const std::vector<double>& xs) {
-  std::vector<double> lo(intervals.size()), hi(intervals.size());
-  for (std::size_t i = 0; i < intervals.size(); ++i) {
-    lo[i] = intervals[i].lo;
-    hi[i] = intervals[i].hi;
-  }
-  tbb::parallel_sort(lo.begin(), lo.end());
-  tbb::parallel_sort(hi.begin(), hi.end());
-  // An interval contains x iff lo <= x and not hi < x; every interval with
-  // hi < x also has lo <= x, so the difference of the two counts is exact.
-  return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, xs.size()), std::uint64_t{0},
-      [&](const tbb::blocked_range<std::size_t>& r, std::uint64_t n) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          const double x = xs[i];
-          const auto below_or_at = std::upper_bound(lo.begin(), lo.end(), x) - lo.begin();
-          const auto ended = std::lower_bound(hi.begin(), hi.end(), x) - hi.begin();
-          n += static_cast<std::uint64_t>(below_or_at - ended);
-        }
-        return n;
-      },
-      [](std::uint64_t a, std::uint64_t b) { return a + b; });
+  // Summed per interval rather than per point: the same pairs, and only the
+  // points need to be held sorted (the plan streams its intervals this way).
+  std::vector<double> sorted(xs);
+  tbb::parallel_sort(sorted.begin(), sorted.end());
+  std::uint64_t n = 0;
+  SortedHint hint;
+  for (const Range& r : intervals) n += count_sorted_in(sorted, r, hint);
+  return n;
 }
 
 CountResult count_solutions(const EnumerationPlan& plan) {
   CountResult out;
-  out.thigh_rows = plan.thigh_m2.size();
-  out.shank_rows = plan.shank_m2.size();
+  out.thigh_rows = plan.thigh_rows;
+  out.shank_rows = plan.shank_rows;
   out.degenerate = plan.degenerate;
   if (plan.rule == PairRule::always) {
     out.solutions = out.thigh_rows * out.shank_rows;
     out.by_intervals = true;
   } else if (plan.rule == PairRule::m2_interval) {
-    out.solutions = count_interval_hits(plan.thigh_m2, plan.shank_m2);
+    if (plan.rows_kept) {
+      std::vector<Range> intervals;
+      std::vector<double> masses;
+      for (const ThighRow& r : plan.thigh) intervals.push_back(r.m2);
+      for (const LinkCandidate& c : plan.shank) masses.push_back(c.mass0);
+      out.solutions = count_interval_hits(intervals, masses);
+    } else {
+      out.solutions = plan.m2_pairs;
+    }
     out.by_intervals = true;
   } else {
     const auto none = [](const SolutionView&) {};
@@ -58,7 +53,8 @@ CountResult count_solutions(const EnumerationPlan& plan) {
 
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
                             const MatchSpec& match, const SearchOptions& options) {
-  // The exact-interval rules need no rows; the pair rules visit them.
+  // The exact-interval rules need no rows: the plan counts them as it builds
+  // them. The pair rules visit the rows.
   const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;
   return count_solutions(plan_enumeration(space, target, match, options, !lean));
 }

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 namespace limbmatch {
 
@@ -155,24 +156,19 @@ struct LinkTarget {
   double Sc = 0.0, Jc = 0.0;          // thigh: M2's share (l1, l1^2); shank: 0
 };
 
-// Enumerates a link's grid, calling make(index, vars, rows) for every tuple
-// in increasing index. The outermost axis runs in parallel; the rows of each
-// of its values are concatenated in order, so the result is
-// thread-independent. key(row) goes to `keys` for every row; the rows
-// themselves are kept only if `rows` is given (the exact count needs only the
-// keys, which keeps memory small on fine grids).
-template <class Row, class Key, class Make, class KeyOf>
-void build_rows(const std::vector<std::size_t>& vars, const std::vector<GridAxis>& axes, Make make,
-                KeyOf key, std::vector<Row>* rows, std::vector<Key>& keys, Poller& poller) {
+// Enumerates a link's grid, the outermost axis in parallel: for each of its
+// values i0, make(index, vars, sink) is called for every tuple in increasing
+// index with sink = sink_for(i0), and make hands the tuple's rows to sink.
+template <class Make, class SinkFor>
+void for_each_tuple(const std::vector<std::size_t>& vars, const std::vector<GridAxis>& axes,
+                    Make make, SinkFor sink_for, Poller& poller) {
   const std::size_t outer = axes.empty() ? 1 : axes[0].count;
-  std::vector<std::vector<Row>> parts(outer);
-  std::vector<std::vector<Key>> key_parts(outer);
   const std::uint64_t inner = axes.empty() ? 1 : axes_size(axes) / std::max<std::size_t>(1, outer);
   tbb::parallel_for(std::size_t{0}, outer, [&](std::size_t i0) {
+    auto sink = sink_for(i0);
     LinkVars x{};
     std::vector<std::size_t> digit(axes.size(), 0);
     if (!axes.empty()) digit[0] = i0;
-    std::vector<Row> part;
     for (std::uint64_t k = 0; k < inner; ++k) {
       // Decode k into the inner digits (last axis fastest).
       std::uint64_t rest = k;
@@ -181,17 +177,38 @@ void build_rows(const std::vector<std::size_t>& vars, const std::vector<GridAxis
         rest /= axes[a].count;
       }
       for (std::size_t a = 0; a < axes.size(); ++a) x[vars[a]] = axes[a].value(digit[a]);
-      make(static_cast<std::uint64_t>(i0) * inner + k, x, part);
+      make(static_cast<std::uint64_t>(i0) * inner + k, x, sink);
       poller.tick(k);
     }
-    key_parts[i0].reserve(part.size());
-    for (const Row& r : part) key_parts[i0].push_back(key(r));
-    if (rows) parts[i0] = std::move(part);
     poller.finished_one();
   });
-  for (auto& p : key_parts) keys.insert(keys.end(), p.begin(), p.end());
-  if (rows)
-    for (auto& p : parts) rows->insert(rows->end(), p.begin(), p.end());
+}
+
+// Appends the parts to `out` in order, releasing each part once it is
+// copied, so that only one part exists twice at any time.
+template <class T>
+void concatenate(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
+  std::size_t n = out.size();
+  for (const auto& p : parts) n += p.size();
+  out.reserve(n);
+  for (auto& p : parts) {
+    out.insert(out.end(), p.begin(), p.end());
+    std::vector<T>().swap(p);
+  }
+}
+
+// The rows of a link in increasing index: each outer value's rows are
+// collected apart and then concatenated in order, so the result is
+// thread-independent.
+template <class Row, class Make>
+void build_rows(const std::vector<std::size_t>& vars, const std::vector<GridAxis>& axes, Make make,
+                std::vector<Row>& rows, Poller& poller) {
+  std::vector<std::vector<Row>> parts(axes.empty() ? 1 : axes[0].count);
+  for_each_tuple(
+      vars, axes, make,
+      [&](std::size_t i0) { return [&part = parts[i0]](const Row& r) { part.push_back(r); }; },
+      poller);
+  concatenate(parts, rows);
 }
 
 // 2x2 system of two free masses at r0, r1: m0 r0 + m1 r1 = S, m0 r0^2 + m1 r1^2 = J.
@@ -335,8 +352,7 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
     c.mass0 = c.moments.mass;
     sparts[i0].push_back(c);
   }, poller);
-  for (auto& p : sparts) plan.shank.insert(plan.shank.end(), p.begin(), p.end());
-  for (const auto& c : plan.shank) plan.shank_m2.push_back(c.mass0);
+  concatenate(sparts, plan.shank);
   if (plan.shank.empty()) return;
 
   double m2lo = kInf, m2hi = -kInf;
@@ -367,8 +383,7 @@ void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
     row.m2 = m2;
     tparts[i0].push_back(row);
   }, poller);
-  for (auto& p : tparts) plan.thigh.insert(plan.thigh.end(), p.begin(), p.end());
-  for (const auto& r : plan.thigh) plan.thigh_m2.push_back(r.m2);
+  concatenate(tparts, plan.thigh);
 }
 
 void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh_vars,
@@ -403,99 +418,129 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
   tt.Sc = l1;
   tt.Jc = l1 * l1;
 
-  build_rows<LinkCandidate, double>(
-      shank_vars, shank_axes,
-      [&](std::uint64_t idx, LinkVars x, std::vector<LinkCandidate>& out) {
-        double r[kMaxFreePerLink];
-        if (!positions_ok(sp.shank, x.data(), r) && level != MatchLevel::full) return;
-        LinkCandidate c;
-        c.index = idx;
-        if (level == MatchLevel::full) {
-          bool deg = false;
-          if (!solve_last_position(sp.shank, st, x, deg)) {
-            if (deg) ++degenerate;
-            return;
-          }
-          if (!positions_ok(sp.shank, x.data(), r) || !masses_ok(sp.shank, x)) return;
-          c.x0 = x;
-          c.mass0 = link_moments(sp.shank, x.data()).mass;
-          out.push_back(c);
+  const auto make_shank = [&](std::uint64_t idx, LinkVars x, auto& out) {
+    double r[kMaxFreePerLink];
+    if (!positions_ok(sp.shank, x.data(), r) && level != MatchLevel::full) return;
+    LinkCandidate c;
+    c.index = idx;
+    if (level == MatchLevel::full) {
+      bool deg = false;
+      if (!solve_last_position(sp.shank, st, x, deg)) {
+        if (deg) ++degenerate;
+        return;
+      }
+      if (!positions_ok(sp.shank, x.data(), r) || !masses_ok(sp.shank, x)) return;
+      c.x0 = x;
+      c.mass0 = link_moments(sp.shank, x.data()).mass;
+      out(c);
+      return;
+    }
+    TwoMass tm;
+    if (!two_mass(sp.shank, r, tm)) {
+      ++degenerate;
+      return;
+    }
+    if (level == MatchLevel::kinematic) {
+      tm.solve(st.S, st.J, x[0], x[2]);
+      if (!masses_ok(sp.shank, x)) return;
+      c.x0 = x;
+      c.mass0 = link_moments(sp.shank, x.data()).mass;
+    } else {  // similar: masses c + lambda g
+      double c0, c1, g0, g1;
+      tm.solve(st.S0, st.J0, c0, c1);
+      tm.solve(st.Sl, st.Jl, g0, g1);
+      Range lam{lambda.lo - lambda_tie, lambda.hi + lambda_tie};
+      if (!narrow(lam, c0, g0, sp.shank.free[0].mass, mass_tie(sp.shank.free[0])) ||
+          !narrow(lam, c1, g1, sp.shank.free[1].mass, mass_tie(sp.shank.free[1])))
+        return;
+      c.x0 = x;
+      c.x0[0] = c0;
+      c.x0[2] = c1;
+      c.x1[0] = g0;
+      c.x1[2] = g1;
+      c.lambda = lam;
+      c.mass0 = f2.mass + c0 + c1;
+      c.mass1 = g0 + g1;
+    }
+    out(c);
+  };
+  const auto make_thigh = [&](std::uint64_t idx, LinkVars x, auto& out) {
+    double r[kMaxFreePerLink];
+    if (!positions_ok(sp.thigh, x.data(), r) && level != MatchLevel::full) return;
+    ThighRow row;
+    row.link.index = idx;
+    if (level == MatchLevel::full) {
+      bool deg = false;
+      if (!solve_last_position(sp.thigh, tt, x, deg)) {
+        if (deg) ++degenerate;
+        return;
+      }
+      if (!positions_ok(sp.thigh, x.data(), r) || !masses_ok(sp.thigh, x)) return;
+      row.link.x0 = x;
+      row.m2 = {-kInf, kInf};
+      out(row);
+      return;
+    }
+    TwoMass tm;
+    if (!two_mass(sp.thigh, r, tm)) {
+      ++degenerate;
+      return;
+    }
+    row.link.x0 = x;
+    tm.solve(tt.Sc, tt.Jc, row.w[0], row.w[2]);
+    if (level == MatchLevel::kinematic) {
+      tm.solve(t.e - f1.first, t.f - f1.second, row.u[0], row.u[2]);
+      Range m2{-kInf, kInf};
+      for (std::size_t i = 0; i < 2; ++i)
+        if (!narrow(m2, row.u[2 * i], -row.w[2 * i], sp.thigh.free[i].mass,
+                    mass_tie(sp.thigh.free[i])))
           return;
-        }
-        TwoMass tm;
-        if (!two_mass(sp.shank, r, tm)) {
-          ++degenerate;
-          return;
-        }
-        if (level == MatchLevel::kinematic) {
-          tm.solve(st.S, st.J, x[0], x[2]);
-          if (!masses_ok(sp.shank, x)) return;
-          c.x0 = x;
-          c.mass0 = link_moments(sp.shank, x.data()).mass;
-        } else {  // similar: masses c + lambda g
-          double c0, c1, g0, g1;
-          tm.solve(st.S0, st.J0, c0, c1);
-          tm.solve(st.Sl, st.Jl, g0, g1);
-          Range lam{lambda.lo - lambda_tie, lambda.hi + lambda_tie};
-          if (!narrow(lam, c0, g0, sp.shank.free[0].mass, mass_tie(sp.shank.free[0])) ||
-              !narrow(lam, c1, g1, sp.shank.free[1].mass, mass_tie(sp.shank.free[1])))
-            return;
-          c.x0 = x;
-          c.x0[0] = c0;
-          c.x0[2] = c1;
-          c.x1[0] = g0;
-          c.x1[2] = g1;
-          c.lambda = lam;
-          c.mass0 = f2.mass + c0 + c1;
-          c.mass1 = g0 + g1;
-        }
-        out.push_back(c);
-      },
-      [](const LinkCandidate& c) { return c.mass0; }, keep ? &plan.shank : nullptr,
-      plan.shank_m2, poller);
+      row.m2 = m2;
+    } else {
+      tm.solve(tt.S0, tt.J0, row.c[0], row.c[2]);
+      tm.solve(tt.Sl, tt.Jl, row.g[0], row.g[2]);
+    }
+    out(row);
+  };
 
-  build_rows<ThighRow, Range>(
-      thigh_vars, thigh_axes,
-      [&](std::uint64_t idx, LinkVars x, std::vector<ThighRow>& out) {
-        double r[kMaxFreePerLink];
-        if (!positions_ok(sp.thigh, x.data(), r) && level != MatchLevel::full) return;
-        ThighRow row;
-        row.link.index = idx;
-        if (level == MatchLevel::full) {
-          bool deg = false;
-          if (!solve_last_position(sp.thigh, tt, x, deg)) {
-            if (deg) ++degenerate;
-            return;
-          }
-          if (!positions_ok(sp.thigh, x.data(), r) || !masses_ok(sp.thigh, x)) return;
-          row.link.x0 = x;
-          row.m2 = {-kInf, kInf};
-          out.push_back(row);
-          return;
-        }
-        TwoMass tm;
-        if (!two_mass(sp.thigh, r, tm)) {
-          ++degenerate;
-          return;
-        }
-        row.link.x0 = x;
-        tm.solve(tt.Sc, tt.Jc, row.w[0], row.w[2]);
-        if (level == MatchLevel::kinematic) {
-          tm.solve(t.e - f1.first, t.f - f1.second, row.u[0], row.u[2]);
-          Range m2{-kInf, kInf};
-          for (std::size_t i = 0; i < 2; ++i)
-            if (!narrow(m2, row.u[2 * i], -row.w[2 * i], sp.thigh.free[i].mass,
-                        mass_tie(sp.thigh.free[i])))
-              return;
-          row.m2 = m2;
-        } else {
-          tm.solve(tt.S0, tt.J0, row.c[0], row.c[2]);
-          tm.solve(tt.Sl, tt.Jl, row.g[0], row.g[2]);
-        }
-        out.push_back(row);
-      },
-      [](const ThighRow& r) { return r.m2; }, keep ? &plan.thigh : nullptr, plan.thigh_m2,
-      poller);
+  if (keep) {
+    build_rows(shank_vars, shank_axes, make_shank, plan.shank, poller);
+    build_rows(thigh_vars, thigh_axes, make_thigh, plan.thigh, poller);
+  } else {
+    // Counting only: the shank candidates' M2 sorted, then every thigh row
+    // counted (with its M2 interval's hits among them) as it is built, so
+    // nothing per thigh row is kept.
+    std::vector<std::vector<double>> parts(shank_axes.empty() ? 1 : shank_axes[0].count);
+    for_each_tuple(
+        shank_vars, shank_axes, make_shank,
+        [&](std::size_t i0) {
+          return [&part = parts[i0]](const LinkCandidate& c) { part.push_back(c.mass0); };
+        },
+        poller);
+    std::vector<double> m2;
+    concatenate(parts, m2);
+    tbb::parallel_sort(m2.begin(), m2.end());
+    struct Tally {
+      std::uint64_t rows = 0, pairs = 0;
+    };
+    std::vector<Tally> tally(thigh_axes.empty() ? 1 : thigh_axes[0].count);
+    const bool kinematic = level == MatchLevel::kinematic;
+    for_each_tuple(
+        thigh_vars, thigh_axes, make_thigh,
+        [&](std::size_t i0) {
+          // Successive rows of one outer value have close intervals.
+          return [&t = tally[i0], &m2, kinematic, hint = SortedHint{}](const ThighRow& row) mutable {
+            ++t.rows;
+            if (kinematic) t.pairs += count_sorted_in(m2, row.m2, hint);
+          };
+        },
+        poller);
+    plan.shank_rows = m2.size();
+    for (const Tally& t : tally) {
+      plan.thigh_rows += t.rows;
+      plan.m2_pairs += t.pairs;
+    }
+  }
   plan.degenerate = degenerate.load();
 }
 
@@ -553,9 +598,9 @@ void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
       if (masses_ok(link, roots[k]) && positions_ok(link, roots[k].data(), r))
         emit(2 * idx + static_cast<std::uint64_t>(k), roots[k]);
   };
-  build_rows<LinkCandidate, double>(
+  build_rows(
       shank_vars, shank_axes,
-      [&](std::uint64_t idx, LinkVars x, std::vector<LinkCandidate>& out) {
+      [&](std::uint64_t idx, LinkVars x, auto& out) {
         if (full) x[2] = M2 - x[0];
         solved(sp.shank, idx, x, t.d - f2.first, t.a - f2.second,
                [&](std::uint64_t i, const LinkVars& y) {
@@ -563,13 +608,13 @@ void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
                  c.index = i;
                  c.x0 = y;
                  c.mass0 = link_moments(sp.shank, y.data()).mass;
-                 out.push_back(c);
+                 out(c);
                });
       },
-      [](const LinkCandidate& c) { return c.mass0; }, &plan.shank, plan.shank_m2, poller);
-  build_rows<ThighRow, Range>(
+      plan.shank, poller);
+  build_rows(
       thigh_vars, thigh_axes,
-      [&](std::uint64_t idx, LinkVars x, std::vector<ThighRow>& out) {
+      [&](std::uint64_t idx, LinkVars x, auto& out) {
         if (full) {
           x[2] = M1 - x[0];
           solved(sp.thigh, idx, x, t.e - t.s * l1 - f1.first, t.f - t.s * l1 * l1 - f1.second,
@@ -577,7 +622,7 @@ void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
                    ThighRow row;
                    row.link.index = i;
                    row.link.x0 = y;
-                   out.push_back(row);
+                   out(row);
                  });
           return;
         }
@@ -589,13 +634,55 @@ void plan_positions(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
         ThighRow row;  // positions solved per pair
         row.link.index = idx;
         row.link.x0 = x;
-        out.push_back(row);
+        out(row);
       },
-      [](const ThighRow& r) { return r.m2; }, &plan.thigh, plan.thigh_m2, poller);
+      plan.thigh, poller);
   plan.degenerate = degenerate.load();
 }
 
 }  // namespace
+
+namespace {
+
+// The first index of xs (partitioned by pred: true, then false) where pred
+// is false, found by galloping from `from`: O(log distance) comparisons.
+template <class Pred>
+std::size_t gallop(const std::vector<double>& xs, std::size_t from, Pred pred) {
+  const std::size_t n = xs.size();
+  std::size_t lo = 0, hi = n;
+  if (from < n && pred(xs[from])) {  // the answer lies right of `from`
+    lo = from + 1;
+    for (std::size_t step = 1; lo + step - 1 < n; step *= 2) {
+      if (!pred(xs[lo + step - 1])) {
+        hi = lo + step - 1;
+        break;
+      }
+      lo += step;
+    }
+  } else {  // at or left of `from`
+    hi = std::min(from, n);
+    for (std::size_t step = 1; step <= hi; step *= 2) {
+      if (pred(xs[hi - step])) {
+        lo = hi - step + 1;
+        break;
+      }
+      hi -= step;
+    }
+  }
+  return static_cast<std::size_t>(
+      std::partition_point(xs.begin() + static_cast<std::ptrdiff_t>(lo),
+                           xs.begin() + static_cast<std::ptrdiff_t>(hi), pred) -
+      xs.begin());
+}
+
+}  // namespace
+
+std::uint64_t count_sorted_in(const std::vector<double>& sorted_xs, Range r, SortedHint& hint) {
+  if (!(r.lo <= r.hi)) return 0;
+  hint.lo = gallop(sorted_xs, hint.lo, [lo = r.lo](double x) { return x < lo; });
+  hint.hi = gallop(sorted_xs, std::max(hint.hi, hint.lo), [hi = r.hi](double x) { return x <= hi; });
+  return hint.hi - hint.lo;
+}
 
 std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
                              const SearchOptions& options) {
@@ -645,6 +732,12 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
       plan_eliminate(plan, tv, ta, sv, sa, keep_rows, poller);
   } catch (const Cancelled&) {
     std::rethrow_exception(poller.error);
+  }
+  plan.rows_kept = keep_rows || options.method == SearchMethod::grid ||
+                   options.solve == SolveFor::positions;
+  if (plan.rows_kept) {
+    plan.shank_rows = plan.shank.size();
+    plan.thigh_rows = plan.thigh.size();
   }
   return plan;
 }

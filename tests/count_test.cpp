@@ -1,5 +1,6 @@
 // Exact counting: interval counting against direct loops, and the counts of
 // count_solutions against search() and against the brute force.
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -32,6 +33,48 @@ TEST(Count, IntervalHitsMatchDirectLoop) {
     for (const auto& r : intervals) direct += (r.lo <= x && x <= r.hi) ? 1 : 0;
   EXPECT_EQ(count_interval_hits(intervals, xs), direct);
   EXPECT_EQ(count_interval_hits({}, xs), 0u);
+}
+
+// Galloping from any hint finds what two plain binary searches find.
+TEST(Count, SortedInMatchesBinarySearchFromAnyHint) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> u(0, 60);
+  std::vector<double> xs;
+  for (int i = 0; i < 400; ++i) xs.push_back(0.5 * u(rng));  // many equal values
+  std::sort(xs.begin(), xs.end());
+  std::uniform_int_distribution<std::size_t> h(0, xs.size() + 3);
+  SortedHint hint;
+  for (int i = 0; i < 3000; ++i) {
+    double a = 0.5 * u(rng) - 1.0, b = 0.5 * u(rng) - 1.0;
+    if (a > b && i % 7 != 0) std::swap(a, b);  // every 7th may be empty (lo > hi)
+    if (i % 3 == 0) hint = {h(rng), h(rng)};  // arbitrary, even out of range
+    const auto lo = std::lower_bound(xs.begin(), xs.end(), a);
+    const auto hi = std::upper_bound(xs.begin(), xs.end(), b);
+    const std::uint64_t want = a <= b ? static_cast<std::uint64_t>(hi - lo) : 0;
+    EXPECT_EQ(count_sorted_in(xs, {a, b}, hint), want) << a << " " << b;
+  }
+  SortedHint none;
+  EXPECT_EQ(count_sorted_in({}, {0.0, 1.0}, none), 0u);
+}
+
+// The count streamed while the rows are built (nothing kept) against the
+// count over the kept rows, on a grid fine enough for ~10^7 solutions.
+TEST(Count, StreamedCountEqualsCountOverKeptRows) {
+  for (const char* file : {"problems/sys_h_kinematic.json", "problems/sys_h_full.json"}) {
+    SearchJob job = load_search_job(file);
+    job.options.position_step = job.match.level == MatchLevel::full ? 0.0005 : 0.004;
+    const EnumerationPlan lean =
+        plan_enumeration(job.space, job.target, job.match, job.options, false);
+    const EnumerationPlan kept = plan_enumeration(job.space, job.target, job.match, job.options);
+    EXPECT_FALSE(lean.rows_kept);
+    EXPECT_TRUE(lean.thigh.empty() && lean.shank.empty());
+    const CountResult a = count_solutions(lean), b = count_solutions(kept);
+    EXPECT_GT(a.solutions, 1000u) << file;
+    EXPECT_EQ(a.solutions, b.solutions) << file;
+    EXPECT_EQ(a.thigh_rows, kept.thigh.size()) << file;
+    EXPECT_EQ(a.shank_rows, kept.shank.size()) << file;
+    EXPECT_EQ(a.degenerate, b.degenerate) << file;
+  }
 }
 
 TEST(Count, EqualsSearchForEveryLevelAndMethod) {

@@ -4,9 +4,10 @@
 // position tuple matches e, f for exactly one interval of shank masses M2
 // (its solved masses are affine in M2 and must stay within their ranges),
 // and every shank tuple fixes one M2. The count is therefore
-// sum over shank tuples of #{thigh intervals containing M2}, which sorting
-// the interval ends turns into two binary searches per shank tuple. The full
-// level multiplies the two links' counts. Other methods and levels count by
+// sum over thigh rows of #{shank masses in the row's interval}: with the
+// shank masses sorted, two binary searches per thigh row, and the thigh rows
+// are counted as they are built, never kept. The full level multiplies the
+// two links' counts. Other methods and levels count by
 // visiting the pairs (in parallel, without keeping anything).
 #pragma once
 

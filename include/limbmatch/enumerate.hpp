@@ -85,21 +85,35 @@ struct EnumerationPlan {
   std::uint64_t thigh_grid = 0;  // grid sizes of the links (gridded variables only)
   std::uint64_t shank_grid = 0;
   std::uint64_t degenerate = 0;  // link tuples with a singular mass system (eliminate)
+  bool rows_kept = true;             // shank and thigh hold the rows (keep_rows)
   std::vector<LinkCandidate> shank;  // in increasing index (empty unless rows are kept)
   std::vector<ThighRow> thigh;       // in increasing index (empty unless rows are kept)
-  std::vector<double> shank_m2;      // shank mass M2 of each shank candidate [kg]
-  std::vector<Range> thigh_m2;       // M2 interval of each thigh row [kg]
+  std::uint64_t shank_rows = 0;      // shank candidates (kept or not)
+  std::uint64_t thigh_rows = 0;      // thigh rows (kept or not)
+  std::uint64_t m2_pairs = 0;        // without rows, kinematic: the (thigh row, shank
+                                     // candidate) pairs whose M2 lies in the row's interval
 };
 
 // Builds the plan. Precondition: the space was validated for the method and
 // level (search_json.hpp reports what is not supported). Without `keep_rows`
-// (eliminate only) just shank_m2 and thigh_m2 are filled: enough to count.
+// (eliminate, kinematic or full level) nothing per row is kept: the rows are
+// counted as they are built (shank_rows, thigh_rows, m2_pairs), which keeps
+// memory to the shank candidates' masses however fine the grid.
 // `progress` gets the fraction of the planning done, from any thread
 // (serialised); it may throw to cancel, the exception propagates.
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
                                  const MatchSpec& match, const SearchOptions& options,
                                  bool keep_rows = true,
                                  const ProgressCallback* progress = nullptr);
+
+// #{x in sorted_xs : r.lo <= x <= r.hi}. The search for each end starts
+// where `hint` says the previous query's end was (and leaves it there), so
+// that a run of close intervals costs a few comparisons each rather than two
+// full binary searches; the count is exact whatever the hint.
+struct SortedHint {
+  std::size_t lo = 0, hi = 0;
+};
+std::uint64_t count_sorted_in(const std::vector<double>& sorted_xs, Range r, SortedHint& hint);
 
 // One solution, valid during the visit: the design x(lambda) = x0 + lambda x1
 // over the admissible interval `lambda` ([1, 1] unless similar).
