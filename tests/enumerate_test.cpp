@@ -295,6 +295,36 @@ TEST(Search, ParetoSetIsNonDominated) {
   }
 }
 
+// The Pareto set is exactly the designs that no other solution dominates,
+// ties (equal mass and ratio) going to the smaller index: checked against
+// every solution, pair by pair (~1.5e4 solutions: the set changes often
+// while they are visited).
+TEST(Search, ParetoSetIsExactlyTheUndominatedSolutions) {
+  SearchJob fine = load_search_job("problems/sys_h_kinematic.json");
+  fine.options.position_step = 0.02;
+  for (SearchJob job : {fine, small_grid_job(MatchLevel::kinematic)}) {
+    job.options.sample = 100000;  // keep every solution
+    const SearchSummary s = search(job.space, job.target, job.match, job.options, {});
+    ASSERT_EQ(s.sample.size(), s.solutions);
+    auto dominates = [](const KeptDesign& a, const KeptDesign& b) {
+      return a.total_mass <= b.total_mass && a.mass_ratio >= b.mass_ratio &&
+             (a.total_mass < b.total_mass || a.mass_ratio > b.mass_ratio || a.index < b.index);
+    };
+    std::vector<std::uint64_t> want;
+    for (const auto& q : s.sample)
+      if (std::none_of(s.sample.begin(), s.sample.end(),
+                       [&](const KeptDesign& p) { return dominates(p, q); }))
+        want.push_back(q.index);
+    std::vector<std::uint64_t> got;
+    for (const auto& p : s.pareto) got.push_back(p.index);
+    EXPECT_GT(want.size(), 5u);
+    EXPECT_EQ(std::multiset<std::uint64_t>(got.begin(), got.end()),
+              std::multiset<std::uint64_t>(want.begin(), want.end()));
+    for (std::size_t i = 1; i < s.pareto.size(); ++i)
+      EXPECT_LT(s.pareto[i - 1].total_mass, s.pareto[i].total_mass);
+  }
+}
+
 // The lightest similar design with fixed parts has lambda < 1 and, simulated
 // from its own bodies, swings like the reference through knee lock and a wall
 // impact: every term of the hybrid swing is homogeneous in a, b, d, e, f.
