@@ -4,6 +4,8 @@
 // stderr, and only when stderr is a terminal.
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -12,6 +14,36 @@
 #include "limbmatch/search_json.hpp"
 
 namespace limbmatch::cli {
+
+namespace {
+
+// Writes `doc` (the summary dumped with indent 2, its "pareto" empty) with
+// the Pareto designs in place, each dumped on its own and indented to its
+// depth: the same text as dumping the whole document, without building it.
+void write_with_pareto(std::ostream& os, const std::string& doc, const SearchJob& job,
+                       const std::vector<KeptDesign>& pareto) {
+  const std::string empty = "\n  \"pareto\": []";
+  const std::size_t at = doc.find(empty);
+  if (pareto.empty() || at == std::string::npos) {
+    os << doc;
+    return;
+  }
+  os.write(doc.data(), static_cast<std::streamsize>(at));
+  os << "\n  \"pareto\": [";
+  for (std::size_t i = 0; i < pareto.size(); ++i) {
+    std::string d = design_json(job.space, job.target, job.match, pareto[i]).dump(2);
+    os << (i == 0 ? "\n    " : ",\n    ");
+    // Strings carry no raw newline (JSON escapes it): every newline is layout.
+    for (char c : d) {
+      os.put(c);
+      if (c == '\n') os << "    ";
+    }
+  }
+  os << "\n  ]";
+  os << doc.substr(at + empty.size());
+}
+
+}  // namespace
 
 void add_search(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("search", "Search a design job's design space; print the summary "
@@ -48,9 +80,14 @@ void add_search(CLI::App& app, Action& action) {
             if (pct >= 100) std::fprintf(stderr, "\n");
           }
         };
-      const SearchSummary s =
+      SearchSummary s =
           search(job.space, job.target, job.match, job.options, job.objectives, &progress);
+      // The Pareto set grows with the grid (4262 designs at 4 mm); it is
+      // written design by design below rather than held as one document.
+      std::vector<KeptDesign> pareto = std::move(s.pareto);
+      s.pareto.clear();
       Json out = search_summary_json(job.space, job.target, job.match, s);
+      s.pareto = std::move(pareto);
       if (job.refine_enabled) {
         // Multi-start refinement of each objective from its best kept designs.
         out["refine"] = Json::array();
@@ -71,7 +108,8 @@ void add_search(CLI::App& app, Action& action) {
           out["refine"].push_back(o);
         }
       }
-      std::cout << out.dump(2) << '\n';
+      write_with_pareto(std::cout, out.dump(2), job, s.pareto);
+      std::cout << '\n';
       return 0;
     };
   });
