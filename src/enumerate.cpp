@@ -185,7 +185,7 @@ void for_each_tuple(const std::vector<std::size_t>& vars, const std::vector<Grid
 }
 
 // Appends the parts to `out` in order, releasing each part once it is
-// copied, so that only one part exists twice at any time.
+// copied (the rows exist twice while this runs).
 template <class T>
 void concatenate(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
   std::size_t n = out.size();
@@ -529,7 +529,8 @@ void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh
         thigh_vars, thigh_axes, make_thigh,
         [&](std::size_t i0) {
           // Successive rows of one outer value have close intervals.
-          return [&t = tally[i0], &m2, kinematic, hint = SortedHint{}](const ThighRow& row) mutable {
+          return [&t = tally[i0], &m2, kinematic,
+                  hint = SortedHint{}](const ThighRow& row) mutable {
             ++t.rows;
             if (kinematic) t.pairs += count_sorted_in(m2, row.m2, hint);
           };
@@ -680,7 +681,8 @@ std::size_t gallop(const std::vector<double>& xs, std::size_t from, Pred pred) {
 std::uint64_t count_sorted_in(const std::vector<double>& sorted_xs, Range r, SortedHint& hint) {
   if (!(r.lo <= r.hi)) return 0;
   hint.lo = gallop(sorted_xs, hint.lo, [lo = r.lo](double x) { return x < lo; });
-  hint.hi = gallop(sorted_xs, std::max(hint.hi, hint.lo), [hi = r.hi](double x) { return x <= hi; });
+  hint.hi =
+      gallop(sorted_xs, std::max(hint.hi, hint.lo), [hi = r.hi](double x) { return x <= hi; });
   return hint.hi - hint.lo;
 }
 
