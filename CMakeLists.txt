@@ -25,35 +25,10 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # Warnings for project code only (dependencies are included as SYSTEM).
 set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)
 
-add_library(limbmatch_core STATIC
-  src/limb.cpp
-  src/coefficients.cpp
-  src/dynamics.cpp
-  src/modes.cpp
-  src/json_input.cpp
-  src/limb_json.cpp
-)
-# Each layer lists its own sources (and adds them to limbmatch_core).
-include(cmake/simulation.cmake)
-include(cmake/search.cmake)
-include(cmake/jobs.cmake)
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/include/limbmatch/core/version.hpp)
+include(cmake/layers.cmake)
+add_subdirectory(src)
 include(cmake/reproduction.cmake)
-target_include_directories(limbmatch_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(limbmatch_core PRIVATE ${LIMBMATCH_WARNINGS})
-target_compile_definitions(limbmatch_core PUBLIC LIMBMATCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(limbmatch_core PUBLIC
-  Eigen3::Eigen NLopt::nlopt TBB::tbb nlohmann_json::nlohmann_json Boost::headers
-  PkgConfig::IPOPT)
-
-add_executable(limbmatch
-  src/cli/main.cpp
-  src/cli/coeffs.cpp
-  src/cli/simulate.cpp
-  src/cli/search.cpp
-  src/cli/run.cpp
-)
-target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
-target_link_libraries(limbmatch PRIVATE limbmatch_core CLI11::CLI11)
 
 if(LIMBMATCH_BUILD_TESTS)
   enable_testing()

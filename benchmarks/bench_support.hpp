@@ -1,7 +1,7 @@
 // Shared inputs of the benchmark programs.
 #pragma once
 
-#include "limbmatch/limb.hpp"
+#include "limbmatch/model/limb.hpp"
 
 namespace limbmatch::bench {
 

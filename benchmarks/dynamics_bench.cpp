@@ -3,7 +3,7 @@
 
 #include "bench_support.hpp"
 
-#include "limbmatch/dynamics.hpp"
+#include "limbmatch/dynamics/dynamics.hpp"
 
 namespace limbmatch {
 namespace {

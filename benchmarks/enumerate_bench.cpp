@@ -7,9 +7,9 @@
 #include <benchmark/benchmark.h>
 #include <tbb/task_arena.h>
 
-#include "limbmatch/count.hpp"
-#include "limbmatch/search.hpp"
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/search/count.hpp"
+#include "limbmatch/search/search.hpp"
+#include "limbmatch/io/search_json.hpp"
 #include "../tests/brute_force.hpp"  // the test suite's reference enumeration
 
 namespace limbmatch {

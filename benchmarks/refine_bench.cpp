@@ -2,7 +2,7 @@
 // equivalence) per backend, from Sys H itself (a feasible start).
 #include <benchmark/benchmark.h>
 
-#include "limbmatch/refine.hpp"
+#include "limbmatch/search/refine.hpp"
 
 namespace limbmatch {
 namespace {

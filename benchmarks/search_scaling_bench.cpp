@@ -11,9 +11,9 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
-#include "limbmatch/count.hpp"
-#include "limbmatch/search.hpp"
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/search/count.hpp"
+#include "limbmatch/search/search.hpp"
+#include "limbmatch/io/search_json.hpp"
 
 #ifndef LIMBMATCH_SOURCE_DIR
 #define LIMBMATCH_SOURCE_DIR "."

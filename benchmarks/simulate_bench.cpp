@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_support.hpp"
-#include "limbmatch/simulate.hpp"
+#include "limbmatch/sim/simulate.hpp"
 
 namespace limbmatch {
 namespace {

@@ -18,10 +18,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "limbmatch/body_dynamics.hpp"
-#include "limbmatch/coefficients.hpp"
-#include "limbmatch/dynamics.hpp"
-#include "limbmatch/simulate.hpp"
+#include "limbmatch/dynamics/body_dynamics.hpp"
+#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/dynamics/dynamics.hpp"
+#include "limbmatch/sim/simulate.hpp"
 
 namespace limbmatch {
 namespace {

@@ -1,14 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test program per concept; each links the core library.
+# One test program per concept; each links the library.
 function(limbmatch_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
   target_compile_options(${name} PRIVATE ${LIMBMATCH_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     LIMBMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LIMBMATCH_CLI="$<TARGET_FILE:limbmatch>")
-  target_link_libraries(${name} PRIVATE limbmatch_core GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE limbmatch::limbmatch GTest::gtest_main)
+  # Tests may reach a layer's internal headers (src/LAYER/*.hpp).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   add_dependencies(${name} limbmatch)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -22,3 +24,14 @@ include(${CMAKE_CURRENT_LIST_DIR}/simulation.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/search.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/jobs.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/reproduction.cmake)
+
+# The layers' include paths: a layer sees the layers below it and no other.
+foreach(probe right_way wrong_way)
+  add_test(NAME Layering.${probe}
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+                   -I${PROJECT_BINARY_DIR}/src/layers/sim/include
+                   -isystem ${EIGEN3_INCLUDE_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/layering/${probe}.cpp)
+endforeach()
+set_tests_properties(Layering.wrong_way PROPERTIES
+  PASS_REGULAR_EXPRESSION "limbmatch/search/search.hpp: No such file")

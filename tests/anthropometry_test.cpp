@@ -1,12 +1,12 @@
-#include "limbmatch/anthropometry.hpp"
+#include "limbmatch/model/anthropometry.hpp"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "limbmatch/coefficients.hpp"
-#include "limbmatch/json_input.hpp"
-#include "limbmatch/limb_json.hpp"
+#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/io/json_input.hpp"
+#include "limbmatch/io/limb_json.hpp"
 
 namespace limbmatch {
 namespace {

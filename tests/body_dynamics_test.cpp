@@ -1,13 +1,13 @@
 // The body path against the coefficient path (two independent assemblies of
 // the same physics) and against laws of physics computed in the test itself.
-#include "limbmatch/body_dynamics.hpp"
+#include "limbmatch/dynamics/body_dynamics.hpp"
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "limbmatch/dynamics.hpp"
+#include "limbmatch/dynamics/dynamics.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

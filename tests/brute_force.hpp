@@ -10,8 +10,8 @@
 
 #include <Eigen/Dense>
 
-#include "limbmatch/coefficients.hpp"
-#include "limbmatch/design_space.hpp"
+#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/search/design_space.hpp"
 
 namespace limbmatch::test {
 

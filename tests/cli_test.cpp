@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "limbmatch/coefficients.hpp"
-#include "limbmatch/modes.hpp"
+#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/dynamics/modes.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

@@ -1,4 +1,4 @@
-#include "limbmatch/coefficients.hpp"
+#include "limbmatch/model/coefficients.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // coefficients of the realized limb, and every analytic derivative (objective
 // gradient, constraint Jacobian, Hessian of the Lagrangian) against finite
 // differences at random points.
-#include "limbmatch/design_problem.hpp"
+#include "limbmatch/search/design_problem.hpp"
 
 #include <cmath>
 #include <random>

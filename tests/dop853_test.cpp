@@ -1,6 +1,6 @@
 // The DOP853 stepper on problems with exact solutions, and its step-size rule
 // against scipy's DOP853 (which shares its error norm and controller).
-#include "limbmatch/dop853.hpp"
+#include "sim/dop853.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "limbmatch/dynamics.hpp"
+#include "limbmatch/dynamics/dynamics.hpp"
 
 #include <cmath>
 #include <random>

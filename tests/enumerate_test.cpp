@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 
 #include "brute_force.hpp"
-#include "limbmatch/enumerate.hpp"
-#include "limbmatch/search.hpp"
-#include "limbmatch/search_json.hpp"
-#include "limbmatch/simulate.hpp"
+#include "search/enumerate.hpp"
+#include "limbmatch/search/search.hpp"
+#include "limbmatch/io/search_json.hpp"
+#include "limbmatch/sim/simulate.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

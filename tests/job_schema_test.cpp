@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "limbmatch/json_input.hpp"
+#include "limbmatch/io/json_input.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

@@ -1,4 +1,4 @@
-#include "limbmatch/limb.hpp"
+#include "limbmatch/model/limb.hpp"
 
 #include <cmath>
 #include <numbers>

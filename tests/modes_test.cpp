@@ -1,4 +1,4 @@
-#include "limbmatch/modes.hpp"
+#include "limbmatch/dynamics/modes.hpp"
 
 #include <cmath>
 #include <numbers>

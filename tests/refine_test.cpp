@@ -2,7 +2,7 @@
 // a brute force written here, independent of the library's enumeration),
 // SLSQP and Ipopt must reach feasible optima at least as good as the grid's
 // best, and agree with each other.
-#include "limbmatch/refine.hpp"
+#include "limbmatch/search/refine.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "limbmatch/json_input.hpp"
+#include "limbmatch/io/json_input.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

@@ -2,7 +2,7 @@
 // path), the design and summary writers, and `limbmatch search`.
 #include <gtest/gtest.h>
 
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/io/search_json.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

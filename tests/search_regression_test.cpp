@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "brute_force.hpp"
-#include "limbmatch/count.hpp"
-#include "limbmatch/search.hpp"
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/search/count.hpp"
+#include "limbmatch/search/search.hpp"
+#include "limbmatch/io/search_json.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

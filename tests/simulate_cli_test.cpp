@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "limbmatch/scenario_json.hpp"
+#include "limbmatch/io/scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

@@ -1,5 +1,5 @@
 // The hybrid swing simulator against laws of physics and closed forms.
-#include "limbmatch/simulate.hpp"
+#include "limbmatch/sim/simulate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <boost/math/special_functions/ellint_1.hpp>
 #include <gtest/gtest.h>
 
-#include "limbmatch/modes.hpp"
+#include "limbmatch/dynamics/modes.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

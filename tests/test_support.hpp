@@ -13,7 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "limbmatch/limb.hpp"
+#include "limbmatch/model/limb.hpp"
 
 namespace limbmatch::test {
 
@@ -76,7 +76,7 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
 
 }  // namespace limbmatch::test
 
-#include "limbmatch/coefficients.hpp"
+#include "limbmatch/model/coefficients.hpp"
 
 namespace limbmatch::test {
 
@@ -102,7 +102,7 @@ inline Limb kinematic_twin(const Coefficients& target, double l1, double l2, dou
 
 }  // namespace limbmatch::test
 
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/io/search_json.hpp"
 
 namespace limbmatch::test {
 

@@ -2,7 +2,7 @@
 // the verdicts do not depend on the thread count, and a similar design
 // (a..f scaled by lambda, fixed parts on the thigh) swings exactly like the
 // reference through knee-lock and wall events.
-#include "limbmatch/verify.hpp"
+#include "limbmatch/verify/verify.hpp"
 
 #include <gtest/gtest.h>
 

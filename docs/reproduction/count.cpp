@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "limbmatch/count.hpp"
-#include "limbmatch/search.hpp"
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/search/count.hpp"
+#include "limbmatch/search/search.hpp"
+#include "limbmatch/io/search_json.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

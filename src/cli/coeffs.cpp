@@ -3,9 +3,9 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "limbmatch/coefficients.hpp"
-#include "limbmatch/limb_json.hpp"
-#include "limbmatch/modes.hpp"
+#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/io/limb_json.hpp"
+#include "limbmatch/dynamics/modes.hpp"
 
 namespace limbmatch::cli {
 

@@ -2,7 +2,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "limbmatch/json_input.hpp"
+#include "limbmatch/io/json_input.hpp"
+#include "limbmatch/core/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"limbmatch: find prosthesis designs that swing like a healthy limb"};

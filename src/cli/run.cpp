@@ -8,10 +8,10 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "limbmatch/job.hpp"
-#include "limbmatch/output_files.hpp"
-#include "limbmatch/results.hpp"
-#include "limbmatch/run.hpp"
+#include "limbmatch/io/job.hpp"
+#include "limbmatch/io/output_files.hpp"
+#include "limbmatch/app/results.hpp"
+#include "limbmatch/app/run.hpp"
 
 namespace limbmatch::cli {
 

@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "limbmatch/refine.hpp"
-#include "limbmatch/search_json.hpp"
+#include "limbmatch/search/refine.hpp"
+#include "limbmatch/io/search_json.hpp"
 
 namespace limbmatch::cli {
 

@@ -4,11 +4,11 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "limbmatch/limb_json.hpp"
-#include "limbmatch/output_files.hpp"
-#include "limbmatch/results.hpp"
-#include "limbmatch/scenario_json.hpp"
-#include "limbmatch/simulate.hpp"
+#include "limbmatch/io/limb_json.hpp"
+#include "limbmatch/io/output_files.hpp"
+#include "limbmatch/app/results.hpp"
+#include "limbmatch/io/scenario_json.hpp"
+#include "limbmatch/sim/simulate.hpp"
 
 namespace limbmatch::cli {
 

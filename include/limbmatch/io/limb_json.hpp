@@ -1,0 +1,34 @@
+// The limb file format (README "Limb files"): JSON in SI units.
+//
+//   { "thigh": { "length": 0.6,
+//                "masses":   [ {"mass": 4.0, "position": 0.2}, ... ],
+//                "segments": [ {"mass": 11.0, "com": 0.211, "inertia_proximal": 0.632} ],
+//                "cones":    [ {"length": 0.51, "radius_proximal": 0.095,
+//                               "radius_distal": 0.055, "density": 1062} ] },
+//     "shank": { ... } }
+#pragma once
+
+#include <string>
+
+#include "limbmatch/io/json_input.hpp"
+#include "limbmatch/model/limb.hpp"
+
+namespace limbmatch {
+
+// Reads and checks a limb object at `path` (every problem goes to `diag`).
+Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag);
+Link parse_link(const Json& j, const std::string& path, Diagnostics& diag);
+
+// A design job's `reference`: a limb object as above (anthropometric presets
+// are read here too, see anthropometry.hpp).
+Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag);
+
+// Reads a whole limb file, or the `reference` limb of a design job file.
+// Throws InputError naming the file and every problem found.
+Limb load_limb_file(const std::string& filename);
+
+// The limb as a limb-file object (segments written with inertia_com).
+Json limb_to_json(const Limb& limb);
+Json link_to_json(const Link& link);
+
+}  // namespace limbmatch

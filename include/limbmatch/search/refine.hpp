@@ -1,0 +1,76 @@
+// Continuous refinement of a design: optimise an objective subject to the
+// coefficient equalities of the match level, the variables' bounds and the
+// link constraints, with NLopt or Ipopt behind one problem/report pair
+// (the problem itself: design_problem.hpp).
+//
+// The minimum-mass problem is degenerate (each link collapses to one point
+// and the split of its mass is not unique): compare solvers by objective
+// value and residuals, never by the returned variables.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "limbmatch/search/design_problem.hpp"
+#include "limbmatch/search/design_space.hpp"
+
+namespace limbmatch {
+
+enum class Solver {
+  nlopt_slsqp,   // NLopt SLSQP, analytic gradients
+  nlopt_cobyla,  // NLopt COBYLA, derivative-free; NLopt turns each equality into
+                 // two inequalities, so expect residuals far above SLSQP's
+  ipopt,         // Ipopt (TNLP), exact first and second derivatives
+};
+
+std::string to_string(Solver s);
+
+struct RefineOptions {
+  std::vector<Solver> solvers{Solver::nlopt_slsqp, Solver::ipopt};
+  std::size_t starts = 4;               // best grid designs used as starts, per objective, >= 1
+  double equality_tolerance = 1e-12;    // relative, per matched coefficient: the solvers' target
+                                        // (SLSQP/COBYLA constraint tolerance, Ipopt constr_viol_tol)
+  double acceptance_tolerance = 1e-9;   // relative residual, and bound/constraint violation in
+                                        // [kg] / [m] / [-], above which a finished solve is
+                                        // reported `infeasible`
+  double objective_tolerance = 1e-12;   // relative change of the objective that stops NLopt;
+                                        // Ipopt's overall tolerance `tol` is max(this, 1e-10)
+  int max_iterations = 500;             // Ipopt iterations; SLSQP function evaluations, >= 1
+  int max_evaluations_derivative_free = 20000;  // COBYLA function evaluations, >= 1
+};
+
+enum class RefineStatus {
+  converged,       // solver reports success and the result is feasible
+  infeasible,      // finished, but equalities or bounds are violated beyond tolerance
+  max_iterations,  // stopped by the iteration limit
+  failed,          // the solver reported an error (or the start was unusable)
+};
+
+std::string to_string(RefineStatus s);
+
+struct RefineReport {
+  Solver solver = Solver::nlopt_slsqp;
+  RefineStatus status = RefineStatus::failed;
+  std::string message;          // the backend's own status verbatim (or why no solve ran)
+  int iterations = 0;           // Ipopt: iterations; NLopt (no iteration counter):
+                                // function evaluations, as `evaluations`
+  int evaluations = 0;          // objective evaluations
+  double seconds = 0.0;         // wall time of the solve [s]
+  DesignVector start;           // the start as given
+  DesignVector x;               // the refined design (the start if no solve ran)
+  double lambda = 1.0;          // similar level: the common factor found [-]; 1 otherwise
+  double objective = 0.0;       // objective_value(space, objective, x)
+  double max_residual = 0.0;    // max relative residual over the matched coefficients
+                                // (a, b, d, e, f, h; full: also k, s; similar: vs lambda x target)
+  double max_violation = 0.0;   // largest bound or constraint violation [kg] / [m] / [-], >= 0
+};
+
+// Refines one start with one solver. Never throws for numerical trouble: a
+// start of the wrong size or outside the bounds (beyond kTieTolerance), link
+// lengths that cannot match the target, and every backend failure come back
+// as a status with a message.
+RefineReport refine(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
+                    const Objective& objective, const DesignVector& start, Solver solver,
+                    const RefineOptions& options);
+
+}  // namespace limbmatch

@@ -1,0 +1,68 @@
+// A design search: enumerate a design space against a reference's
+// coefficients (src/search/enumerate.hpp), count the solutions exactly and keep only
+// what is reported: the best design per objective, the Pareto set of
+// (total mass, mass ratio) and a deterministic sample.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/search/design_space.hpp"
+#include "limbmatch/search/search_options.hpp"
+
+namespace limbmatch {
+
+
+// One kept solution.
+struct KeptDesign {
+  std::uint64_t index = 0;  // grid index of the design (ties are broken by it)
+  DesignVector x;           // design variables (design_space.hpp order)
+  double lambda = 1.0;      // similar level: the common factor; 1 otherwise
+  double total_mass = 0.0;  // [kg], fixed parts included
+  double mass_ratio = 0.0;  // thigh-to-shank mass ratio M1 / M2
+};
+
+struct ObjectiveBest {
+  Objective objective;
+  bool found = false;  // false when there is no solution
+  double value = 0.0;  // objective_value (smaller is better)
+  KeptDesign design;
+};
+
+struct SearchSummary {
+  MatchLevel level = MatchLevel::kinematic;
+  SearchMethod method = SearchMethod::eliminate;
+  std::uint64_t points = 0;      // grid points covered (grid_points)
+  std::uint64_t solutions = 0;   // designs that match (similar: position tuples with an
+                                 // admissible lambda interval)
+  std::uint64_t degenerate = 0;  // eliminate: link tuples skipped because their mass system is
+                                 // singular (two masses at one point, a mass at the joint)
+  std::vector<ObjectiveBest> best;   // one per requested objective, in request order
+  std::vector<KeptDesign> pareto;    // non-dominated in (min total mass, max mass ratio),
+                                     // sorted by total mass
+  std::vector<KeptDesign> sample;    // up to options.sample solutions, sorted by index
+  int threads = 0;                   // threads used
+  double seconds = 0.0;              // wall time
+};
+
+// Grid points the search would cover: the product of the number of grid
+// values of every gridded variable. Throws nothing; 0 for an empty space.
+std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
+                          const SearchOptions& options);
+
+// Enumerates the design space. The result does not depend on the thread
+// count. The space must have been validated (search_json.hpp).
+SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
+                     const SearchOptions& options, const std::vector<Objective>& objectives,
+                     ProgressCallback* progress = nullptr);
+
+// Up to `n` distinct kept designs (best, Pareto set, sample) ranked by the
+// summary's objective `which` (ties by index): the starts of a multi-start
+// refinement.
+std::vector<KeptDesign> refinement_starts(const DesignSpace& space, const SearchSummary& summary,
+                                          std::size_t which, std::size_t n);
+
+}  // namespace limbmatch

@@ -1,0 +1,56 @@
+# The library, layer by layer from the bottom (cmake/layers.cmake), and the
+# command line on top. A layer may include only the layers below it that it
+# names (and theirs).
+
+limbmatch_layer(core
+  SOURCES core/format.cpp)
+
+limbmatch_layer(model
+  SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp
+  LAYERS core)
+
+limbmatch_layer(dynamics
+  SOURCES dynamics/dynamics.cpp dynamics/body_dynamics.cpp dynamics/modes.cpp
+  LAYERS model
+  PUBLIC Eigen3::Eigen)
+
+limbmatch_layer(sim
+  SOURCES sim/scenario.cpp sim/simulate.cpp
+  LAYERS dynamics
+  PRIVATE Boost::headers)
+
+limbmatch_layer(search
+  SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
+          search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
+          search/refine_ipopt.cpp
+  LAYERS model
+  PRIVATE TBB::tbb NLopt::nlopt PkgConfig::IPOPT)
+
+limbmatch_layer(verify
+  SOURCES verify/verify.cpp
+  LAYERS sim
+  PRIVATE TBB::tbb)
+
+limbmatch_layer(io
+  SOURCES io/json_input.cpp io/limb_json.cpp io/scenario_json.cpp io/search_json.cpp io/job.cpp
+          io/output_files.cpp
+  LAYERS search verify
+  PUBLIC nlohmann_json::nlohmann_json)
+
+limbmatch_layer(app
+  SOURCES app/run.cpp app/results.cpp
+  LAYERS io
+  PRIVATE TBB::tbb)
+
+# The one library target users link: every layer, and the public headers.
+add_library(limbmatch_library INTERFACE)
+add_library(limbmatch::limbmatch ALIAS limbmatch_library)
+target_link_libraries(limbmatch_library INTERFACE limbmatch_app)
+target_include_directories(limbmatch_library INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>)
+
+add_executable(limbmatch
+  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp)
+target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
+target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)

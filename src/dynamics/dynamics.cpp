@@ -1,0 +1,100 @@
+#include "limbmatch/dynamics/dynamics.hpp"
+
+#include <cmath>
+
+namespace limbmatch {
+
+SwingModel swing_model(const Limb& limb, double gravity) {
+  return {coefficients(limb), limb.thigh.length, limb.shank.length, gravity};
+}
+
+Mat2 mass_matrix(const Coefficients& c, double knee_flexion) {
+  const double bc = c.b * std::cos(knee_flexion);
+  Mat2 M;
+  M << c.f, bc, bc, c.a;
+  return M;
+}
+
+Vec2 velocity_terms(const Coefficients& c, double knee_flexion, const Vec2& qd) {
+  const double bs = c.b * std::sin(knee_flexion);
+  return {bs * qd[1] * qd[1], -bs * qd[0] * qd[0]};
+}
+
+Vec2 gravity_terms(const Coefficients& c, const Vec2& q, double gravity) {
+  return {gravity * c.e * std::sin(q[0]), gravity * c.d * std::sin(q[1])};
+}
+
+Vec2 generalized_forces(const JointTorques& tau) { return {tau.hip + tau.knee, -tau.knee}; }
+
+Vec2 free_accelerations(const SwingModel& m, const Vec2& q, const Vec2& qd,
+                        const JointTorques& tau) {
+  const Coefficients& c = m.coeffs;
+  // Two sine-cosine pairs give the knee's too (this is the integrator's
+  // right-hand side; the trigonometry is most of its cost).
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
+  const double sn = s1 * c2 - c1 * s2, cs = c1 * c2 + s1 * s2;  // of kappa = theta1 - phi
+  // Right-hand side Q - C - G, then the 2x2 solve by Cramer's rule (det > 0
+  // for every physical leg: f a - b^2 c^2 >= f a - b^2 > 0 by Cauchy-Schwarz).
+  const double r1 = tau.hip + tau.knee - c.b * sn * qd[1] * qd[1] - m.gravity * c.e * s1;
+  const double r2 = -tau.knee + c.b * sn * qd[0] * qd[0] - m.gravity * c.d * s2;
+  const double bc = c.b * cs;
+  const double det = c.f * c.a - bc * bc;
+  return {(c.a * r1 - bc * r2) / det, (c.f * r2 - bc * r1) / det};
+}
+
+double locked_acceleration(const SwingModel& m, double theta1, const JointTorques& tau) {
+  const Coefficients& c = m.coeffs;
+  return (tau.hip - m.gravity * (c.e + c.d) * std::sin(theta1)) / (c.f + c.a + 2.0 * c.b);
+}
+
+double unlock_knee_acceleration(const SwingModel& m, double theta1, double omega,
+                                const JointTorques& tau) {
+  const Vec2 qdd = free_accelerations(m, {theta1, theta1}, {omega, omega}, tau);
+  return qdd[0] - qdd[1];
+}
+
+double kinetic_energy(const Coefficients& c, const Vec2& q, const Vec2& qd) {
+  const double bc = c.b * std::cos(q[0] - q[1]);
+  return 0.5 * c.f * qd[0] * qd[0] + bc * qd[0] * qd[1] + 0.5 * c.a * qd[1] * qd[1];
+}
+
+double energy(const SwingModel& m, const Vec2& q, const Vec2& qd) {
+  const Coefficients& c = m.coeffs;
+  return kinetic_energy(c, q, qd) -
+         m.gravity * (c.e * std::cos(q[0]) + c.d * std::cos(q[1]));
+}
+
+double hip_angular_momentum(const Coefficients& c, const Vec2& q, const Vec2& qd) {
+  const double bc = c.b * std::cos(q[0] - q[1]);
+  return (c.f + bc) * qd[0] + (c.a + bc) * qd[1];
+}
+
+Vec2 foot_position(const SwingModel& m, const Vec2& q) {
+  return m.l1 * along(q[0]) + m.l2 * along(q[1]);
+}
+
+Mat2 foot_jacobian(const SwingModel& m, const Vec2& q) {
+  Mat2 J;
+  J.col(0) = m.l1 * across(q[0]);
+  J.col(1) = m.l2 * across(q[1]);
+  return J;
+}
+
+JointForces joint_forces(const SwingModel& m, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+  const Coefficients& c = m.coeffs;
+  // Second derivative of a link's unit vector: u'' = theta'' t - theta'^2 u.
+  const Vec2 u1 = along(q[0]), t1 = across(q[0]);
+  const Vec2 u2 = along(q[1]), t2 = across(q[1]);
+  const Vec2 u1dd = qdd[0] * t1 - qd[0] * qd[0] * u1;
+  const Vec2 u2dd = qdd[1] * t2 - qd[1] * qd[1] * u2;
+  const Vec2 up(0.0, 1.0);
+  JointForces F;
+  F.hip = c.e * u1dd + c.d * u2dd + c.k * m.gravity * up;
+  F.knee = c.s * m.l1 * u1dd + c.d * u2dd + c.s * m.gravity * up;
+  F.hip_link = {F.hip.dot(u1), F.hip.dot(t1)};
+  F.knee_link = {F.knee.dot(u2), F.knee.dot(t2)};
+  return F;
+}
+
+}  // namespace limbmatch

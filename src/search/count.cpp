@@ -1,0 +1,64 @@
+#include "limbmatch/search/count.hpp"
+
+#include <algorithm>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
+
+#include "enumerate.hpp"
+
+namespace limbmatch {
+
+std::uint64_t count_interval_hits(const std::vector<Range>& intervals,
+                                  const std::vector<double>& xs) {
+  // Summed per interval rather than per point: the same pairs, and only the
+  // points need to be held sorted (the plan streams its intervals this way).
+  std::vector<double> sorted(xs);
+  tbb::parallel_sort(sorted.begin(), sorted.end());
+  std::uint64_t n = 0;
+  SortedHint hint;
+  for (const Range& r : intervals) n += count_sorted_in(sorted, r, hint);
+  return n;
+}
+
+CountResult count_solutions(const EnumerationPlan& plan) {
+  CountResult out;
+  out.thigh_rows = plan.thigh_rows;
+  out.shank_rows = plan.shank_rows;
+  out.degenerate = plan.degenerate;
+  if (plan.rule == PairRule::always) {
+    out.solutions = out.thigh_rows * out.shank_rows;
+    out.by_intervals = true;
+  } else if (plan.rule == PairRule::m2_interval) {
+    if (plan.rows_kept) {
+      std::vector<Range> intervals;
+      std::vector<double> masses;
+      for (const ThighRow& r : plan.thigh) intervals.push_back(r.m2);
+      for (const LinkCandidate& c : plan.shank) masses.push_back(c.mass0);
+      out.solutions = count_interval_hits(intervals, masses);
+    } else {
+      out.solutions = plan.m2_pairs;
+    }
+    out.by_intervals = true;
+  } else {
+    const auto none = [](const SolutionView&) {};
+    out.solutions = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, plan.shank.size()), std::uint64_t{0},
+        [&](const tbb::blocked_range<std::size_t>& r, std::uint64_t n) {
+          return n + visit_solutions(plan, r.begin(), r.end(), none);
+        },
+        [](std::uint64_t a, std::uint64_t b) { return a + b; });
+  }
+  return out;
+}
+
+CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
+                            const MatchSpec& match, const SearchOptions& options) {
+  // The exact-interval rules need no rows: the plan counts them as it builds
+  // them. The pair rules visit the rows.
+  const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;
+  return count_solutions(plan_enumeration(space, target, match, options, !lean));
+}
+
+}  // namespace limbmatch

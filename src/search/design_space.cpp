@@ -1,0 +1,113 @@
+#include "limbmatch/search/design_space.hpp"
+
+#include <cmath>
+
+namespace limbmatch {
+
+std::vector<double> absolute_positions(const DesignLink& link, const double* vars) {
+  std::vector<double> out(link.free.size());
+  double previous = 0.0;
+  for (std::size_t i = 0; i < link.free.size(); ++i) {
+    const double p = vars[2 * i + 1];
+    out[i] = link.free[i].anchor == PositionAnchor::previous ? previous + p : p;
+    previous = out[i];
+  }
+  return out;
+}
+
+namespace {
+
+Link realize_link(const DesignLink& link, const double* vars) {
+  Link out = link.fixed;
+  out.length = link.length;
+  const auto pos = absolute_positions(link, vars);
+  for (std::size_t i = 0; i < link.free.size(); ++i) out.masses.push_back({vars[2 * i], pos[i]});
+  return out;
+}
+
+bool link_admissible(const DesignLink& link, const double* vars, double tie) {
+  const auto pos = absolute_positions(link, vars);
+  for (std::size_t i = 0; i < link.free.size(); ++i) {
+    const FreeMass& fm = link.free[i];
+    const double m = vars[2 * i], p = vars[2 * i + 1];
+    const double mtol = tie * std::max(1.0, std::abs(fm.mass.hi));
+    const double ptol = tie * std::max(1.0, link.length);
+    if (m < fm.mass.lo - mtol || m > fm.mass.hi + mtol) return false;
+    if (p < fm.position.lo - ptol || p > fm.position.hi + ptol) return false;
+    if (pos[i] < -ptol || pos[i] > link.length + ptol) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Limb realize(const DesignSpace& space, const DesignVector& x) {
+  const double* v = x.data();
+  Limb limb;
+  limb.thigh = realize_link(space.thigh, v);
+  limb.shank = realize_link(space.shank, v + 2 * space.thigh.free.size());
+  return limb;
+}
+
+bool admissible(const DesignSpace& space, const DesignVector& x, double tie) {
+  const double* v = x.data();
+  return x.size() == space.variable_count() && link_admissible(space.thigh, v, tie) &&
+         link_admissible(space.shank, v + 2 * space.thigh.free.size(), tie);
+}
+
+std::string Objective::name() const {
+  switch (kind) {
+    case ObjectiveKind::min_mass: return "min_mass";
+    case ObjectiveKind::max_mass: return "max_mass";
+    case ObjectiveKind::min_ratio: return "min_ratio";
+    case ObjectiveKind::max_ratio: return "max_ratio";
+    case ObjectiveKind::closest: return "closest";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double link_mass(const DesignLink& link, const double* vars) {
+  double m = moments(link.fixed).mass;
+  for (std::size_t i = 0; i < link.free.size(); ++i) m += vars[2 * i];
+  return m;
+}
+
+}  // namespace
+
+double design_total_mass(const DesignSpace& space, const DesignVector& x) {
+  return link_mass(space.thigh, x.data()) +
+         link_mass(space.shank, x.data() + 2 * space.thigh.free.size());
+}
+
+double design_mass_ratio(const DesignSpace& space, const DesignVector& x) {
+  return link_mass(space.thigh, x.data()) /
+         link_mass(space.shank, x.data() + 2 * space.thigh.free.size());
+}
+
+double objective_value(const DesignSpace& space, const Objective& obj, const DesignVector& x) {
+  switch (obj.kind) {
+    case ObjectiveKind::min_mass: return design_total_mass(space, x);
+    case ObjectiveKind::max_mass: return -design_total_mass(space, x);
+    case ObjectiveKind::min_ratio: return design_mass_ratio(space, x);
+    case ObjectiveKind::max_ratio: return -design_mass_ratio(space, x);
+    case ObjectiveKind::closest: {
+      // Squared distance, each variable relative to its range's width.
+      double d2 = 0.0;
+      std::size_t i = 0;
+      for (const DesignLink* link : {&space.thigh, &space.shank})
+        for (const FreeMass& fm : link->free) {
+          const double wm = fm.mass.width() > 0 ? fm.mass.width() : 1.0;
+          const double wp = fm.position.width() > 0 ? fm.position.width() : 1.0;
+          const double dm = (x[i] - obj.target[i]) / wm, dp = (x[i + 1] - obj.target[i + 1]) / wp;
+          d2 += dm * dm + dp * dp;
+          i += 2;
+        }
+      return d2;
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace limbmatch

@@ -1,0 +1,316 @@
+#include "limbmatch/search/search.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <mutex>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "limbmatch/search/count.hpp"
+#include "enumerate.hpp"
+
+namespace limbmatch {
+
+std::string to_string(SearchMethod m) { return m == SearchMethod::grid ? "grid" : "eliminate"; }
+std::string to_string(SolveFor s) { return s == SolveFor::positions ? "positions" : "masses"; }
+
+std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
+                          const SearchOptions& options) {
+  const std::uint64_t a = link_grid_size(space.thigh, match, options);
+  const std::uint64_t b = link_grid_size(space.shank, match, options);
+  if (a != 0 && b > UINT64_MAX / a) return UINT64_MAX;
+  return a * b;
+}
+
+namespace {
+
+// A well-mixed hash of the grid index: the sample is the solutions with the
+// smallest hashes, whatever order they arrive in.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Strict order used for every tie: by index, then by lambda.
+template <class A, class B>
+bool earlier(const A& a, const B& b) {
+  return a.index != b.index ? a.index < b.index : a.lambda < b.lambda;
+}
+
+// a dominates b: no heavier, no lower ratio, and better in one or earlier.
+template <class A, class B>
+bool dominates(const A& a, const B& b) {
+  if (!(a.total_mass <= b.total_mass && a.mass_ratio >= b.mass_ratio)) return false;
+  return a.total_mass < b.total_mass || a.mass_ratio > b.mass_ratio || earlier(a, b);
+}
+
+// A solution as it is offered: its scalars, and its variables in a buffer
+// that the next solution overwrites. Only what is kept becomes a KeptDesign
+// (one allocation), so visiting a solution allocates nothing.
+struct Candidate {
+  std::uint64_t index = 0;
+  double lambda = 1.0;
+  double total_mass = 0.0;
+  double mass_ratio = 0.0;
+  const DesignVector* x = nullptr;
+};
+
+KeptDesign to_kept(const Candidate& c) {
+  KeptDesign d;
+  d.index = c.index;
+  d.x = *c.x;
+  d.lambda = c.lambda;
+  d.total_mass = c.total_mass;
+  d.mass_ratio = c.mass_ratio;
+  return d;
+}
+const KeptDesign& to_kept(const KeptDesign& d) { return d; }
+
+struct SampleEntry {
+  std::uint64_t hash;
+  KeptDesign design;
+};
+template <class D>
+bool sample_less(std::uint64_t ha, const D& a, std::uint64_t hb, const KeptDesign& b) {
+  return ha != hb ? ha < hb : earlier(a, b);
+}
+bool heap_less(const SampleEntry& a, const SampleEntry& b) {
+  return sample_less(a.hash, a.design, b.hash, b.design);
+}
+
+// What one worker keeps; merged associatively, independent of order.
+struct Keeper {
+  std::uint64_t solutions = 0;
+  std::vector<ObjectiveBest> best;
+  // The non-dominated set in increasing total mass. Along it the mass ratio
+  // strictly increases too (a member no lighter and with no higher ratio than
+  // another would be dominated by it), so the only member that can dominate a
+  // design is the heaviest one no heavier than it, and the members the design
+  // dominates are the run from there whose ratios are not above its own.
+  // Keyed by total mass (unique along it); a map, as members come and go
+  // often while the set is far from final.
+  std::map<double, KeptDesign> pareto;
+  // The member that dominated the last design turned away: neighbours in the
+  // visit are alike, so it mostly dominates the next one too, which saves the
+  // search. It may have left the set since; whatever displaced it dominates
+  // what it dominates, so the test stays exact.
+  Candidate last_dominator;
+  bool has_last_dominator = false;
+  std::vector<KeptDesign> unordered;  // NaN mass or ratio: never dominated, dominates nothing
+  std::vector<SampleEntry> sample;    // max-heap by heap_less
+
+  template <class D>
+  void offer_best(std::size_t i, double value, const D& d) {
+    ObjectiveBest& b = best[i];
+    if (!b.found || value < b.value || (value == b.value && earlier(d, b.design))) {
+      b.found = true;
+      b.value = value;
+      b.design = to_kept(d);
+    }
+  }
+  template <class D>
+  void offer_pareto(const D& d) {
+    if (std::isnan(d.total_mass) || std::isnan(d.mass_ratio)) {
+      unordered.push_back(to_kept(d));
+      return;
+    }
+    if (has_last_dominator && dominates(last_dominator, d)) return;
+    auto it = pareto.upper_bound(d.total_mass);
+    if (it != pareto.begin() && dominates(std::prev(it)->second, d)) {
+      const KeptDesign& p = std::prev(it)->second;
+      last_dominator = {p.index, p.lambda, p.total_mass, p.mass_ratio, nullptr};
+      has_last_dominator = true;
+      return;
+    }
+    if (it != pareto.begin() && std::prev(it)->first == d.total_mass) --it;
+    auto end = it;
+    while (end != pareto.end() && dominates(d, end->second)) ++end;
+    it = pareto.erase(it, end);
+    pareto.emplace_hint(it, d.total_mass, to_kept(d));
+  }
+  template <class D>
+  void offer_sample(std::size_t n, std::uint64_t hash, const D& d) {
+    if (n == 0) return;
+    if (sample.size() < n) {
+      sample.push_back({hash, to_kept(d)});
+      std::push_heap(sample.begin(), sample.end(), heap_less);
+    } else if (sample_less(hash, d, sample.front().hash, sample.front().design)) {
+      std::pop_heap(sample.begin(), sample.end(), heap_less);
+      sample.back() = {hash, to_kept(d)};
+      std::push_heap(sample.begin(), sample.end(), heap_less);
+    }
+  }
+  void merge(const Keeper& o, std::size_t n) {
+    solutions += o.solutions;
+    for (std::size_t i = 0; i < best.size(); ++i)
+      if (o.best[i].found) offer_best(i, o.best[i].value, o.best[i].design);
+    for (const auto& p : o.pareto) offer_pareto(p.second);
+    unordered.insert(unordered.end(), o.unordered.begin(), o.unordered.end());
+    for (const auto& s : o.sample) offer_sample(n, s.hash, s.design);
+  }
+};
+
+struct Context {
+  const EnumerationPlan& plan;
+  const std::vector<Objective>& objectives;
+  std::size_t sample;
+};
+
+// objective_value() from the candidate's scalars where they suffice (the
+// same doubles: it computes them the same way).
+double value_of(const DesignSpace& space, const Objective& obj, const Candidate& c) {
+  switch (obj.kind) {
+    case ObjectiveKind::min_mass: return c.total_mass;
+    case ObjectiveKind::max_mass: return -c.total_mass;
+    case ObjectiveKind::min_ratio: return c.mass_ratio;
+    case ObjectiveKind::max_ratio: return -c.mass_ratio;
+    case ObjectiveKind::closest: break;
+  }
+  return objective_value(space, obj, *c.x);
+}
+
+void keep(const Context& ctx, const SolutionView& v, Keeper& k, DesignVector& x) {
+  const DesignSpace& space = ctx.plan.space;
+  ++k.solutions;
+  const bool similar = ctx.plan.match.level == MatchLevel::similar;
+  auto set = [&](double lambda) {
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = (*v.x0)[i] + lambda * (*v.x1)[i];
+  };
+  // The design at lambda, in x until the next call.
+  auto at = [&](double lambda) {
+    set(lambda);
+    return Candidate{v.index, lambda, design_total_mass(space, x), design_mass_ratio(space, x), &x};
+  };
+  if (!similar) {
+    const Candidate c = at(1.0);
+    for (std::size_t i = 0; i < ctx.objectives.size(); ++i)
+      k.offer_best(i, value_of(space, ctx.objectives[i], c), c);
+    k.offer_pareto(c);
+    k.offer_sample(ctx.sample, splitmix64(v.index), c);
+    return;
+  }
+  // Similar: masses are affine in lambda over [lo, hi]. Total mass is linear
+  // and the mass ratio a quotient of affine functions, so both are extreme at
+  // an end; the closest-design distance is quadratic, minimised at its vertex.
+  const Range m = ctx.plan.match.lambda;
+  const double lo = std::clamp(v.lambda.lo, m.lo, m.hi), hi = std::clamp(v.lambda.hi, m.lo, m.hi);
+  const double mid = 0.5 * (lo + hi);
+  for (std::size_t i = 0; i < ctx.objectives.size(); ++i) {
+    const Objective& obj = ctx.objectives[i];
+    auto f = [&](double l) {
+      set(l);
+      return objective_value(space, obj, x);
+    };
+    double best_l = lo, best_v = f(lo);
+    double tries[2] = {hi, hi};
+    std::size_t n_tries = 1;
+    if (obj.kind == ObjectiveKind::closest && hi > lo) {
+      const double f0 = best_v, f1 = f(mid), f2 = f(hi);
+      const double curv = f0 - 2.0 * f1 + f2;  // = 2 A (hi - lo)^2 / 4
+      if (curv > 0.0) tries[n_tries++] = std::clamp(mid - 0.25 * (f2 - f0) * (hi - lo) / curv, lo, hi);
+    }
+    for (std::size_t t = 0; t < n_tries; ++t) {
+      const double val = f(tries[t]);
+      if (val < best_v) {
+        best_v = val;
+        best_l = tries[t];
+      }
+    }
+    k.offer_best(i, best_v, at(best_l));
+  }
+  k.offer_pareto(at(lo));
+  if (hi > lo) k.offer_pareto(at(hi));
+  k.offer_sample(ctx.sample, splitmix64(v.index), at(mid));
+}
+
+}  // namespace
+
+SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
+                     const SearchOptions& options, const std::vector<Objective>& objectives,
+                     ProgressCallback* progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SearchSummary out;
+  out.level = match.level;
+  out.method = options.method;
+  out.points = grid_points(space, match, options);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  out.threads = arena.max_concurrency();
+  arena.execute([&] {
+    // Progress: planning is the first half, the pairs the second.
+    const ProgressCallback plan_progress = [&](double f) {
+      if (progress && *progress) (*progress)(0.5 * f);
+    };
+    const EnumerationPlan plan =
+        plan_enumeration(space, target, match, options, true, &plan_progress);
+    out.degenerate = plan.degenerate;
+    const Context ctx{plan, objectives, options.sample};
+    Keeper init;
+    init.best.resize(objectives.size());
+    for (std::size_t i = 0; i < objectives.size(); ++i) init.best[i].objective = objectives[i];
+    std::atomic<std::size_t> done{0};
+    std::mutex progress_mutex;
+    const std::size_t total = plan.shank.size();
+    // One Keeper per thread, kept across its chunks (a fresh one per chunk
+    // would rebuild the Pareto set each time); the merge does not depend on
+    // which thread kept what.
+    tbb::enumerable_thread_specific<Keeper> keepers(init);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, total, 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        Keeper& k = keepers.local();
+                        DesignVector x(space.variable_count());
+                        visit_solutions(plan, r.begin(), r.end(),
+                                        [&](const SolutionView& v) { keep(ctx, v, k, x); });
+                        const std::size_t now = done += r.size();
+                        if (progress && *progress) {
+                          std::lock_guard<std::mutex> lock(progress_mutex);
+                          (*progress)(0.5 + 0.5 * static_cast<double>(now) /
+                                                static_cast<double>(total));
+                        }
+                      });
+    Keeper all = init;
+    for (const Keeper& k : keepers) all.merge(k, options.sample);
+    out.solutions = all.solutions;
+    out.best = all.best;
+    // By total mass (the map's order), then any without a mass or ratio.
+    for (const auto& p : all.pareto) out.pareto.push_back(p.second);
+    std::sort(all.unordered.begin(), all.unordered.end(), earlier<KeptDesign, KeptDesign>);
+    out.pareto.insert(out.pareto.end(), all.unordered.begin(), all.unordered.end());
+    for (const auto& s : all.sample) out.sample.push_back(s.design);
+    std::sort(out.sample.begin(), out.sample.end(), earlier<KeptDesign, KeptDesign>);
+  });
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::vector<KeptDesign> refinement_starts(const DesignSpace& space, const SearchSummary& summary,
+                                          std::size_t which, std::size_t n) {
+  const ObjectiveBest& best = summary.best.at(which);
+  std::vector<std::pair<double, KeptDesign>> all;
+  auto add = [&](const KeptDesign& d) {
+    all.push_back({objective_value(space, best.objective, d.x), d});
+  };
+  if (best.found) add(best.design);
+  for (const auto& d : summary.pareto) add(d);
+  for (const auto& d : summary.sample) add(d);
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : earlier(a.second, b.second);
+  });
+  std::vector<KeptDesign> out;
+  for (const auto& [v, d] : all) {
+    if (out.size() == n) break;
+    if (std::none_of(out.begin(), out.end(), [&](const KeptDesign& o) { return o.index == d.index; }))
+      out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace limbmatch

@@ -1,0 +1,618 @@
+#include "limbmatch/sim/simulate.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <limits>
+#include <optional>
+#include <type_traits>
+
+#include <boost/math/tools/toms748_solve.hpp>
+#include <boost/numeric/odeint/stepper/bulirsch_stoer_dense_out.hpp>
+#include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
+#include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+
+#include "dop853.hpp"
+
+namespace limbmatch {
+
+namespace odeint = boost::numeric::odeint;
+
+// (theta1, phi, theta1', phi'). With the knee locked the same four numbers are
+// integrated with phi = theta1 kept exactly (both rows get the same derivative).
+using State = std::array<double, 4>;
+
+std::string_view to_string(DynamicsPath path) {
+  return path == DynamicsPath::coefficients ? "coefficients" : "bodies";
+}
+
+std::string_view to_string(EventKind kind) {
+  switch (kind) {
+    case EventKind::knee_lock: return "knee_lock";
+    case EventKind::knee_unlock: return "knee_unlock";
+    case EventKind::contact: return "contact";
+  }
+  return "?";
+}
+
+std::string_view to_string(SimStatus status) {
+  switch (status) {
+    case SimStatus::completed: return "completed";
+    case SimStatus::first_contact: return "first_contact";
+    case SimStatus::event_count: return "event_count";
+    case SimStatus::event_cap: return "event_cap";
+    case SimStatus::resting_contact: return "resting_contact";
+    case SimStatus::step_failure: return "step_failure";
+    case SimStatus::invalid_initial_state: return "invalid_initial_state";
+  }
+  return "?";
+}
+
+SwingSystem swing_system(const Limb& limb, double gravity, DynamicsPath path) {
+  return {path, swing_model(limb, gravity), body_model(limb, gravity), gravity};
+}
+
+SwingState initial_state(const InitialState& init) {
+  return {init.hip, init.hip - init.knee, init.hip_rate, init.hip_rate - init.knee_rate};
+}
+
+namespace {
+
+// Guard thresholds for "at the boundary now": a guard within kAtZero of zero
+// whose rate is below -kApproach is struck at once (coincident events); a
+// rate within kApproach of zero is a resting contact. Both are far above the
+// 1e-12 s location accuracy times any swing rate, far below anything physical.
+constexpr double kAtZero = 1e-9;     // [m] or [rad]
+constexpr double kApproach = 1e-9;   // [m/s] or [rad/s]
+constexpr double kTimeTol = 1e-12;   // event location [s]
+
+Vec2 q_of(const State& x) { return {x[0], x[1]}; }
+Vec2 qd_of(const State& x) { return {x[2], x[3]}; }
+SwingState swing_state(const State& x) { return {x[0], x[1], x[2], x[3]}; }
+
+// ---- The two dynamics paths behind one set of calls.
+Vec2 free_acc(const SwingSystem& s, const Vec2& q, const Vec2& qd, const JointTorques& tau) {
+  return s.path == DynamicsPath::coefficients
+             ? free_accelerations(s.coefficient_model, q, qd, tau)
+             : body_free_accelerations(s.body_model, q, qd, tau);
+}
+
+double locked_acc(const SwingSystem& s, double theta, double omega, const JointTorques& tau) {
+  return s.path == DynamicsPath::coefficients
+             ? locked_acceleration(s.coefficient_model, theta, tau)
+             : body_locked_acceleration(s.body_model, theta, omega, tau);
+}
+
+double unlock_acc(const SwingSystem& s, double theta, double omega, const JointTorques& tau) {
+  return s.path == DynamicsPath::coefficients
+             ? unlock_knee_acceleration(s.coefficient_model, theta, omega, tau)
+             : body_unlock_knee_acceleration(s.body_model, theta, omega, tau);
+}
+
+Mat2 mass_of(const SwingSystem& s, const Vec2& q) {
+  return s.path == DynamicsPath::coefficients
+             ? mass_matrix(s.coefficient_model.coeffs, q[0] - q[1])
+             : body_terms(s.body_model, q, Vec2::Zero()).mass;
+}
+
+double energy_of(const SwingSystem& s, const Vec2& q, const Vec2& qd) {
+  return s.path == DynamicsPath::coefficients ? energy(s.coefficient_model, q, qd)
+                                              : body_energy(s.body_model, q, qd);
+}
+
+JointForces forces_of(const SwingSystem& s, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+  return s.path == DynamicsPath::coefficients ? joint_forces(s.coefficient_model, q, qd, qdd)
+                                              : body_joint_forces(s.body_model, q, qd, qdd);
+}
+
+Vec2 solve2(const Mat2& M, const Vec2& r) {
+  const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+  return {(M(1, 1) * r[0] - M(0, 1) * r[1]) / det, (M(0, 0) * r[1] - M(1, 0) * r[0]) / det};
+}
+
+// The integrated right-hand side. Copied by value into Odeint; counts through
+// a pointer.
+struct Rhs {
+  const SwingSystem* sys;
+  const Scenario* sc;
+  bool locked;
+  long* evaluations;
+
+  void operator()(const State& x, State& dx, double t) const {
+    ++*evaluations;
+    const JointTorques tau = torques_at(sc->torques, t);
+    dx[0] = x[2];
+    dx[1] = x[3];
+    if (locked) {
+      const double a = locked_acc(*sys, x[0], x[2], tau);
+      dx[2] = a;
+      dx[3] = a;
+    } else {
+      const Vec2 a = free_acc(*sys, q_of(x), qd_of(x), tau);
+      dx[2] = a[0];
+      dx[3] = a[1];
+    }
+  }
+};
+
+}  // namespace
+
+struct SimBuffers {
+  using Dop853Stepper = Dop853<4, Rhs>;
+  using Dopri = odeint::runge_kutta_dopri5<State>;
+  using Controlled = odeint::controlled_runge_kutta<Dopri>;
+  using DenseDopri = odeint::dense_output_runge_kutta<Controlled>;
+  using DenseBS = odeint::bulirsch_stoer_dense_out<State>;
+
+  std::optional<Dop853Stepper> dop853;
+  std::optional<DenseDopri> dopri;
+  std::optional<DenseBS> bs;
+  Tolerance bs_tolerance;
+  double bs_max_step = 0.0;
+  std::vector<double> g0;  // guard values at the start of the current step
+  std::vector<double> gd0; // and their rates
+  std::vector<double> g1, gd1;  // the same at the end of the step
+};
+
+SimWorkspace::SimWorkspace() : buffers(std::make_unique<SimBuffers>()) {}
+SimWorkspace::~SimWorkspace() = default;
+SimWorkspace::SimWorkspace(SimWorkspace&&) noexcept = default;
+SimWorkspace& SimWorkspace::operator=(SimWorkspace&&) noexcept = default;
+
+namespace {
+
+struct GuardValue {
+  double g = 0.0;   // > 0 clear of the event
+  double gd = 0.0;  // its rate (unused for the unlock guard)
+};
+
+template <class Dense>
+class Driver {
+ public:
+  Driver(const SwingSystem& sys, const Scenario& sc, SimBuffers& buf, SimResult& res,
+         Dense& stepper)
+      : sys_(sys), sc_(sc), buf_(buf), res_(res), stepper_(stepper) {}
+
+  void run();
+
+ private:
+  // Guard 0 is the knee (lock while free, unlock while locked), guard 1 + i
+  // surface i.
+  GuardValue guard(int i, const State& x, double t) const {
+    if (i == 0) {
+      if (locked_) return {-unlock_acc(sys_, x[0], x[2], torques_at(sc_.torques, t)), 0.0};
+      return {x[0] - x[1], x[2] - x[3]};
+    }
+    // Foot position and velocity, one sine and cosine per angle (this runs
+    // at every step end and every root-finding iteration).
+    const Surface& s = sc_.surfaces[static_cast<std::size_t>(i - 1)];
+    const double l1 = sys_.coefficient_model.l1, l2 = sys_.coefficient_model.l2;
+    const double s1 = std::sin(x[0]), c1 = std::cos(x[0]), s2 = std::sin(x[1]), c2 = std::cos(x[1]);
+    const Vec2 p(l1 * s1 + l2 * s2, -l1 * c1 - l2 * c2);
+    const Vec2 v(l1 * x[2] * c1 + l2 * x[3] * c2, l1 * x[2] * s1 + l2 * x[3] * s2);
+    return {surface_gap(s, p), s.normal.dot(v)};
+  }
+  // The first trial step of a start or a restart after an event: DOP853
+  // chooses its own from the new state (the dynamics change at an event, so
+  // the last step's size is a poor guess); Odeint's steppers take dt.
+  static double first_step(double dt) {
+    return std::is_same_v<Dense, SimBuffers::Dop853Stepper> ? 0.0 : dt;
+  }
+  bool guard_active(int i) const { return i > 0 || sc_.knee_lock; }
+  int guard_count() const { return 1 + static_cast<int>(sc_.surfaces.size()); }
+
+  GuardValue guard_at(int i, double t) {
+    State x;
+    stepper_.calc_state(t, x);
+    return guard(i, x, t);
+  }
+
+  Vec2 accelerations(const State& x, double t) const {
+    const JointTorques tau = torques_at(sc_.torques, t);
+    if (locked_) {
+      const double a = locked_acc(sys_, x[0], x[2], tau);
+      return {a, a};
+    }
+    return free_acc(sys_, q_of(x), qd_of(x), tau);
+  }
+
+  double energy(const State& x) const { return energy_of(sys_, q_of(x), qd_of(x)); }
+
+  void push_sample(double t, const State& x) {
+    Sample s;
+    s.t = t;
+    s.state = swing_state(x);
+    const Vec2 qdd = accelerations(x, t);
+    s.theta1_acc = qdd[0];
+    s.phi_acc = qdd[1];
+    s.forces = forces_of(sys_, q_of(x), qd_of(x), qdd);
+    s.energy = energy(x);
+    s.foot = foot_position(sys_.coefficient_model, q_of(x));
+    s.locked = locked_;
+    res_.samples.push_back(s);
+  }
+
+  void emit_samples(double t_limit) {
+    while (next_sample_ <= last_sample_) {
+      const double ts = std::min(static_cast<double>(next_sample_) * sc_.sample_interval,
+                                 sc_.duration);
+      if (ts > t_limit) break;
+      State xs;
+      stepper_.calc_state(ts, xs);
+      push_sample(ts, xs);
+      ++next_sample_;
+    }
+  }
+
+  // Assigned into the result's existing buffer: a reused result does not
+  // allocate for the common messages.
+  void stop(SimStatus status, std::string_view message) {
+    stopped_ = true;
+    res_.status = status;
+    res_.message.assign(message);
+  }
+
+  void record(EventKind kind, int surface, const State& before, bool locked_before,
+              double e_before) {
+    Event ev;
+    ev.kind = kind;
+    ev.t = t_;
+    ev.surface = surface;
+    ev.before = swing_state(before);
+    ev.after = swing_state(x_);
+    ev.locked_before = locked_before;
+    ev.locked_after = locked_;
+    ev.energy_before = e_before;
+    ev.energy_after = energy(x_);
+    res_.events.push_back(ev);
+  }
+
+  // After the events of one instant: the stop conditions and the cap.
+  void check_stops(bool contact_happened) {
+    if (stopped_) return;
+    const auto n = static_cast<long>(res_.events.size());
+    if (contact_happened && sc_.stop.first_contact)
+      stop(SimStatus::first_contact, "stopped at the first foot contact");
+    else if (sc_.stop.after_events > 0 && n >= sc_.stop.after_events)
+      stop(SimStatus::event_count, "stopped after " + std::to_string(n) + " events");
+    else if (n >= sc_.max_events)
+      stop(SimStatus::event_cap, "event cap of " + std::to_string(sc_.max_events) +
+                                     " events reached at t = " + std::to_string(t_) +
+                                     " s (chattering or a cascade of impacts)");
+  }
+
+  void apply_lock() {
+    const State before = x_;
+    const double e0 = energy(x_);
+    // Plastic impact at the stop: hip angular momentum 1^T M q' is conserved
+    // and the leg moves on as one body, omega = 1^T M q' / 1^T M 1.
+    x_[1] = x_[0];
+    const Vec2 one(1.0, 1.0);
+    const Mat2 M = mass_of(sys_, q_of(x_));
+    const double omega = one.dot(M * qd_of(before)) / one.dot(M * one);
+    x_[2] = omega;
+    x_[3] = omega;
+    locked_ = true;
+    record(EventKind::knee_lock, -1, before, false, e0);
+  }
+
+  void apply_unlock() {
+    const State before = x_;
+    locked_ = false;
+    released_at_ = t_;
+    record(EventKind::knee_unlock, -1, before, true, energy(x_));
+  }
+
+  void apply_contact(int surface) {
+    const Surface& s = sc_.surfaces[static_cast<std::size_t>(surface)];
+    const State before = x_;
+    const bool locked_before = locked_;
+    const double e0 = energy(x_);
+    const double eps = s.restitution;
+    const Vec2 q = q_of(x_), qd = qd_of(x_);
+    // Free impact: M dq' = Jn^T P with Jn q'+ = -eps Jn q'-.
+    const Vec2 jn = foot_jacobian(sys_.coefficient_model, q).transpose() * s.normal;
+    const Mat2 M = mass_of(sys_, q);
+    const Vec2 minv_jn = solve2(M, jn);
+    const double impulse = -(1.0 + eps) * jn.dot(qd) / jn.dot(minv_jn);
+    const Vec2 qd_free = qd + impulse * minv_jn;
+    bool unlocked = false;
+    if (!locked_) {
+      x_[2] = qd_free[0];
+      x_[3] = qd_free[1];
+    } else if (s.knee == KneeImpact::impulse && qd_free[0] - qd_free[1] > 0.0) {
+      // The impulse flexes the knee: the stop takes no impulse and lets go.
+      x_[2] = qd_free[0];
+      x_[3] = qd_free[1];
+      locked_ = false;
+      unlocked = true;
+    } else {
+      // The lock holds: the 1-DoF impact of the straight leg.
+      x_[2] = -eps * x_[2];
+      x_[3] = x_[2];
+    }
+    record(EventKind::contact, surface, before, locked_before, e0);
+    if (unlocked) record(EventKind::knee_unlock, -1, x_, true, energy(x_));
+  }
+
+  // Acceleration of the gap of surface s along the current mode's motion.
+  double gap_acceleration(const Surface& s) const {
+    const Vec2 q = q_of(x_), qd = qd_of(x_);
+    const Vec2 qdd = accelerations(x_, t_);
+    const double l1 = sys_.coefficient_model.l1, l2 = sys_.coefficient_model.l2;
+    const Vec2 a = l1 * (qdd[0] * across(q[0]) - qd[0] * qd[0] * along(q[0])) +
+                   l2 * (qdd[1] * across(q[1]) - qd[1] * qd[1] * along(q[1]));
+    return s.normal.dot(a);
+  }
+
+  // Applies every event due at the current instant (coinciding events, the
+  // lock-and-release of a knee the stop cannot hold), until none is due.
+  void settle() {
+    while (!stopped_) {
+      bool contact = false, acted = false;
+      if (sc_.knee_lock) {
+        if (!locked_) {
+          const double kappa = x_[0] - x_[1], rate = x_[2] - x_[3];
+          auto flexing = [&] {
+            const Vec2 a = accelerations(x_, t_);
+            return a[0] - a[1] > 0.0;
+          };
+          // Closing, or at rest at full extension with the free knee pushed
+          // into hyperextension: the stop engages.
+          if (kappa <= kAtZero &&
+              (rate < -kApproach ||
+               (released_at_ != t_ && rate <= kApproach && !flexing()))) {
+            apply_lock();
+            acted = true;
+          }
+        } else if (unlock_acc(sys_, x_[0], x_[2], torques_at(sc_.torques, t_)) > 0.0) {
+          apply_unlock();
+          acted = true;
+        }
+      }
+      if (!acted) {
+        for (int i = 1; i < guard_count(); ++i) {
+          const GuardValue gv = guard(i, x_, t_);
+          if (gv.g <= kAtZero && gv.gd < -kApproach) {
+            apply_contact(i - 1);
+            acted = contact = true;
+            break;
+          }
+        }
+      }
+      if (!acted) {
+        for (int i = 1; i < guard_count(); ++i) {
+          const GuardValue gv = guard(i, x_, t_);
+          const Surface& s = sc_.surfaces[static_cast<std::size_t>(i - 1)];
+          if (gv.g <= kAtZero && std::abs(gv.gd) <= kApproach && gap_acceleration(s) < 0.0)
+            stop(SimStatus::resting_contact,
+                 "the foot rests pressed against surface " + std::to_string(i - 1) +
+                     " at t = " + std::to_string(t_) +
+                     " s (sliding contact is not modelled)");
+        }
+        return;
+      }
+      check_stops(contact);
+    }
+  }
+
+  // The earliest time in (t0, t1] at which guard i strikes, or nothing.
+  std::optional<double> crossing(int i, double t0, double t1, const GuardValue& v0,
+                                 const GuardValue& v1) {
+    auto g = [&](double t) { return guard_at(i, t).g; };
+    auto gd = [&](double t) { return guard_at(i, t).gd; };
+    auto tol = [](double a, double b) { return std::abs(b - a) <= kTimeTol; };
+    std::uintmax_t iters = 200;
+    if (i == 0 && locked_) {
+      // Unlock: the stop's holding margin -kappa''_free turns negative;
+      // take the bracket end where the knee already flexes.
+      if (v0.g >= 0.0 && v1.g < 0.0) {
+        if (v0.g == 0.0) return t0;
+        const auto r = boost::math::tools::toms748_solve(g, t0, t1, v0.g, v1.g, tol, iters);
+        return r.second;
+      }
+      return std::nullopt;
+    }
+    double lo = t0, hi = t1, glo = v0.g, ghi = v1.g;
+    if (v1.g < 0.0) {
+      if (!(v0.g > 0.0)) {
+        // Leaving the boundary after an event: the guard first rises to a
+        // maximum, then falls through zero.
+        if (!(v0.gd > 0.0) || !(v1.gd < 0.0)) return t0;
+        iters = 200;
+        const auto m = boost::math::tools::toms748_solve(gd, t0, t1, v0.gd, v1.gd, tol, iters);
+        lo = m.first;
+        glo = g(lo);
+        if (!(glo > 0.0)) return t0;
+      }
+    } else if (v0.g > 0.0 && v0.gd < 0.0 && v1.gd > 0.0) {
+      // Grazing: a minimum inside the step; an event only if it dips below 0.
+      const auto m = boost::math::tools::toms748_solve(gd, t0, t1, v0.gd, v1.gd, tol, iters);
+      hi = m.second;
+      ghi = g(hi);
+      if (!(ghi < 0.0)) return std::nullopt;
+    } else {
+      return std::nullopt;
+    }
+    iters = 200;
+    const auto r = boost::math::tools::toms748_solve(g, lo, hi, glo, ghi, tol, iters);
+    return r.first;  // the side still clear of the event
+  }
+
+  void refresh_guards() {
+    for (int i = 0; i < guard_count(); ++i) {
+      const GuardValue v = guard(i, x_, t_);
+      buf_.g0[static_cast<std::size_t>(i)] = v.g;
+      buf_.gd0[static_cast<std::size_t>(i)] = v.gd;
+    }
+  }
+
+  const SwingSystem& sys_;
+  const Scenario& sc_;
+  SimBuffers& buf_;
+  SimResult& res_;
+  Dense& stepper_;
+  State x_{};
+  double t_ = 0.0;
+  bool locked_ = false;
+  bool stopped_ = false;
+  // When the unlock rule last released the knee [s]. At that instant only a
+  // closing knee locks it again: at kappa = kappa' = 0 the free kappa'' and
+  // the unlock rule's are one number computed two ways, and round-off must
+  // not turn their two sign tests into a lock-unlock loop.
+  double released_at_ = -std::numeric_limits<double>::infinity();
+  long next_sample_ = 0;
+  long last_sample_ = 0;
+};
+
+template <class Dense>
+void Driver<Dense>::run() {
+  const SwingState s0 = initial_state(sc_.initial);
+  x_ = {s0.theta1, s0.phi, s0.theta1_rate, s0.phi_rate};
+  t_ = 0.0;
+  locked_ = false;
+  last_sample_ = static_cast<long>(std::floor(sc_.duration / sc_.sample_interval + 1e-9));
+  res_.samples.reserve(static_cast<std::size_t>(last_sample_ + 1));
+  res_.events.reserve(static_cast<std::size_t>(sc_.max_events) + 2);
+  buf_.g0.resize(static_cast<std::size_t>(guard_count()));
+  buf_.gd0.resize(static_cast<std::size_t>(guard_count()));
+  buf_.g1.resize(static_cast<std::size_t>(guard_count()));
+  buf_.gd1.resize(static_cast<std::size_t>(guard_count()));
+
+  if (sys_.gravity != sc_.gravity) {
+    stop(SimStatus::invalid_initial_state,
+         "the swing system was built for another gravity than the scenario's");
+  }
+  if (sc_.knee_lock && s0.knee() < 0.0) {
+    stop(SimStatus::invalid_initial_state, "the knee starts hyperextended with the lock on");
+  }
+  for (std::size_t i = 0; i < sc_.surfaces.size() && !stopped_; ++i)
+    if (surface_gap(sc_.surfaces[i], foot_position(sys_.coefficient_model, q_of(x_))) < 0.0)
+      stop(SimStatus::invalid_initial_state,
+           "the foot starts inside surface " + std::to_string(i));
+  if (stopped_) {
+    res_.final_state = swing_state(x_);
+    return;
+  }
+  push_sample(0.0, x_);
+  next_sample_ = 1;
+  settle();
+
+  double dt = std::min(sc_.max_step, 1e-3);
+  stepper_.initialize(x_, t_, first_step(dt));
+  refresh_guards();
+  const double T = sc_.duration;
+  while (!stopped_) {
+    const Rhs rhs{&sys_, &sc_, locked_, &res_.rhs_evaluations};
+    try {
+      stepper_.do_step(rhs);
+    } catch (const std::exception& e) {
+      stop(SimStatus::step_failure, std::string("integration failed: ") + e.what());
+      break;
+    }
+    ++res_.steps;
+    const double t0 = stepper_.previous_time(), t1 = stepper_.current_time();
+    const State& x1 = stepper_.current_state();
+    if (!std::all_of(x1.begin(), x1.end(), [](double v) { return std::isfinite(v); })) {
+      stop(SimStatus::step_failure, "the state became non-finite at t = " + std::to_string(t1));
+      break;
+    }
+    const double t_end = std::min(t1, T);
+    State x_end = x1;
+    if (t_end < t1) stepper_.calc_state(t_end, x_end);
+
+    double best_t = std::numeric_limits<double>::infinity();
+    int best = -1;
+    for (int i = 0; i < guard_count(); ++i) {
+      if (!guard_active(i)) continue;
+      const GuardValue v0{buf_.g0[static_cast<std::size_t>(i)],
+                          buf_.gd0[static_cast<std::size_t>(i)]};
+      const GuardValue v1 = guard(i, x_end, t_end);
+      buf_.g1[static_cast<std::size_t>(i)] = v1.g;
+      buf_.gd1[static_cast<std::size_t>(i)] = v1.gd;
+      if (const auto tc = crossing(i, t0, t_end, v0, v1); tc && *tc < best_t) {
+        best_t = *tc;
+        best = i;
+      }
+    }
+
+    if (best >= 0) {
+      emit_samples(best_t);
+      stepper_.calc_state(best_t, x_);
+      t_ = best_t;
+      bool contact = false;
+      if (best == 0) {
+        if (locked_) apply_unlock(); else apply_lock();
+      } else {
+        apply_contact(best - 1);
+        contact = true;
+      }
+      check_stops(contact);
+      settle();
+      if (stopped_) break;
+      dt = std::min(sc_.max_step, std::max(stepper_.current_time_step(), 1e-6));
+      stepper_.initialize(x_, t_, first_step(dt));
+      refresh_guards();
+      continue;
+    }
+    emit_samples(t_end);
+    x_ = x_end;
+    t_ = t_end;
+    if (t1 >= T) {
+      stop(SimStatus::completed, "reached the end time");
+      break;
+    }
+    std::swap(buf_.g0, buf_.g1);  // the step's end values start the next step
+    std::swap(buf_.gd0, buf_.gd1);
+  }
+  res_.end_time = t_;
+  res_.final_state = swing_state(x_);
+  res_.final_locked = locked_;
+}
+
+}  // namespace
+
+void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result) {
+  result.status = SimStatus::completed;
+  result.message.clear();
+  result.samples.clear();
+  result.events.clear();
+  result.steps = 0;
+  result.rhs_evaluations = 0;
+  result.end_time = 0.0;
+  result.final_state = {};
+  result.final_locked = false;
+  SimBuffers& buf = *ws.buffers;
+  // Odeint's step test with the dt |dx/dt| term off: |err_i| <= atol + rtol |x_i|.
+  const double atol = sc.tolerance.absolute, rtol = sc.tolerance.relative;
+  if (sc.stepper == StepperKind::dop853) {
+    buf.dop853.emplace(atol, rtol, sc.max_step);
+    Driver<SimBuffers::Dop853Stepper>(system, sc, buf, result, *buf.dop853).run();
+  } else if (sc.stepper == StepperKind::dopri5) {
+    buf.dopri.emplace(SimBuffers::Controlled(
+        SimBuffers::Controlled::error_checker_type(atol, rtol, 1.0, 0.0),
+        SimBuffers::Controlled::step_adjuster_type(sc.max_step)));
+    Driver<SimBuffers::DenseDopri>(system, sc, buf, result, *buf.dopri).run();
+  } else {
+    if (!buf.bs || buf.bs_tolerance.absolute != atol || buf.bs_tolerance.relative != rtol ||
+        buf.bs_max_step != sc.max_step) {
+      buf.bs.emplace(atol, rtol, 1.0, 0.0, sc.max_step, true);
+      buf.bs_tolerance = sc.tolerance;
+      buf.bs_max_step = sc.max_step;
+    }
+    Driver<SimBuffers::DenseBS>(system, sc, buf, result, *buf.bs).run();
+  }
+}
+
+SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path) {
+  const SwingSystem system = swing_system(limb, sc.gravity, path);
+  SimWorkspace ws;
+  SimResult result;
+  simulate(system, sc, ws, result);
+  return result;
+}
+
+}  // namespace limbmatch

@@ -1,0 +1,142 @@
+#include "limbmatch/verify/verify.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+namespace limbmatch {
+
+namespace {
+
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<Scenario> default_verify_scenarios() {
+  Scenario swing;
+  swing.initial = {-0.349066, 0.698132, 0.5, 0.0};
+  swing.duration = 1.5;
+  swing.sample_interval = 0.005;
+  swing.knee_lock = true;
+  Scenario wall = swing;
+  wall.surfaces.push_back(make_wall(0.3, 0.0, KneeImpact::rigid));
+  return {swing, wall};
+}
+
+std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options) {
+  std::vector<SimResult> runs;
+  for (const Scenario& sc : options.scenarios) runs.push_back(simulate(reference, sc, options.path));
+  return runs;
+}
+
+ScenarioComparison compare_runs(const SimResult& design, const SimResult& reference) {
+  ScenarioComparison c;
+  c.status = design.status;
+  c.events = design.events.size();
+  c.same_events = design.status == reference.status &&
+                  design.events.size() == reference.events.size() &&
+                  design.samples.size() == reference.samples.size();
+  for (std::size_t i = 0; c.same_events && i < design.events.size(); ++i) {
+    const Event &a = design.events[i], &b = reference.events[i];
+    if (a.kind != b.kind || a.surface != b.surface) c.same_events = false;
+    c.event_time = std::max(c.event_time, std::abs(a.t - b.t));
+  }
+  if (!c.same_events) c.event_time = INFINITY;
+  double design_hip_peak = 0.0, design_knee_peak = 0.0;
+  const std::size_t n = std::min(design.samples.size(), reference.samples.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sample &a = design.samples[i], &b = reference.samples[i];
+    c.hip_angle = std::max(c.hip_angle, std::abs(a.state.theta1 - b.state.theta1));
+    c.knee_angle = std::max(c.knee_angle, std::abs(a.state.knee() - b.state.knee()));
+    c.hip_force = std::max(c.hip_force, (a.forces.hip - b.forces.hip).norm());
+    c.knee_force = std::max(c.knee_force, (a.forces.knee - b.forces.knee).norm());
+    c.hip_force_peak = std::max(c.hip_force_peak, b.forces.hip.norm());
+    c.knee_force_peak = std::max(c.knee_force_peak, b.forces.knee.norm());
+    design_hip_peak = std::max(design_hip_peak, a.forces.hip.norm());
+    design_knee_peak = std::max(design_knee_peak, a.forces.knee.norm());
+  }
+  if (n == 0) c.hip_angle = c.knee_angle = INFINITY;
+  c.hip_force_ratio = c.hip_force_peak > 0 ? design_hip_peak / c.hip_force_peak : 0.0;
+  c.knee_force_ratio = c.knee_force_peak > 0 ? design_knee_peak / c.knee_force_peak : 0.0;
+  return c;
+}
+
+Verification judge(const std::vector<ScenarioComparison>& scenarios, MatchLevel level,
+                   const VerifyThresholds& thresholds) {
+  Verification v;
+  v.forces_required = level == MatchLevel::full;
+  v.scenarios = scenarios;
+  auto fail = [&](std::size_t i, const std::string& why) {
+    if (v.reason.empty()) v.reason = "scenario " + std::to_string(i) + ": " + why;
+  };
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const ScenarioComparison& c = scenarios[i];
+    if (!c.same_events) {
+      fail(i, "the event sequence differs from the reference's");
+      continue;
+    }
+    if (c.event_time > thresholds.event_time) fail(i, "event times differ by " + short_number(c.event_time) + " s");
+    const double angle = std::max(c.hip_angle, c.knee_angle);
+    if (!(angle <= thresholds.angle)) fail(i, "angles differ by " + short_number(angle) + " rad");
+    if (v.forces_required) {
+      const double hip = c.hip_force / std::max(c.hip_force_peak, 1e-300);
+      const double knee = c.knee_force / std::max(c.knee_force_peak, 1e-300);
+      if (!(std::max(hip, knee) <= thresholds.force))
+        fail(i, "joint forces differ by " + short_number(std::max(hip, knee)) +
+                    " of the reference's peak");
+    }
+  }
+  v.verified = v.reason.empty() && !scenarios.empty();
+  if (scenarios.empty()) v.reason = "no scenario";
+  return v;
+}
+
+std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
+                                         const std::vector<SimResult>& reference_runs,
+                                         MatchLevel level, const VerifyOptions& options) {
+  std::vector<Verification> out(designs.size());
+  struct Worker {
+    SimWorkspace workspace;
+    SimResult result;
+  };
+  tbb::enumerable_thread_specific<Worker> workers;
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, designs.size(), [&](std::size_t i) {
+      if (options.cancelled && options.cancelled()) {
+        out[i].reason = "not verified: the run was interrupted";
+        return;
+      }
+      Worker& w = workers.local();
+      std::vector<ScenarioComparison> comparisons;
+      for (std::size_t s = 0; s < options.scenarios.size(); ++s) {
+        const Scenario& sc = options.scenarios[s];
+        const SwingSystem system = swing_system(designs[i], sc.gravity, options.path);
+        simulate(system, sc, w.workspace, w.result);
+        comparisons.push_back(compare_runs(w.result, reference_runs[s]));
+      }
+      out[i] = judge(comparisons, level, options.thresholds);
+      const std::size_t now = ++done;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        options.progress(static_cast<double>(now) / static_cast<double>(designs.size()));
+      }
+    });
+  });
+  return out;
+}
+
+}  // namespace limbmatch
