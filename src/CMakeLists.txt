@@ -15,7 +15,7 @@ limbmatch_layer(dynamics
   PUBLIC Eigen3::Eigen)
 
 limbmatch_layer(sim
-  SOURCES sim/scenario.cpp sim/simulate.cpp
+  SOURCES sim/scenario.cpp sim/simulate.cpp sim/impact.cpp sim/stop_rules.cpp
   LAYERS dynamics
   PRIVATE Boost::headers)
 

@@ -9,21 +9,20 @@
 #include <optional>
 #include <type_traits>
 
-#include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint/stepper/bulirsch_stoer_dense_out.hpp>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
 #include "dop853.hpp"
+#include "event_location.hpp"
+#include "limbmatch/sim/impact.hpp"
+#include "stop_rules.hpp"
+#include "swing_dynamics.hpp"
 
 namespace limbmatch {
 
 namespace odeint = boost::numeric::odeint;
-
-// (theta1, phi, theta1', phi'). With the knee locked the same four numbers are
-// integrated with phi = theta1 kept exactly (both rows get the same derivative).
-using State = std::array<double, 4>;
 
 std::string_view to_string(DynamicsPath path) {
   return path == DynamicsPath::coefficients ? "coefficients" : "bodies";
@@ -59,86 +58,9 @@ SwingState initial_state(const InitialState& init) {
   return {init.hip, init.hip - init.knee, init.hip_rate, init.hip_rate - init.knee_rate};
 }
 
-namespace {
-
-// Guard thresholds for "at the boundary now": a guard within kAtZero of zero
-// whose rate is below -kApproach is struck at once (coincident events); a
-// rate within kApproach of zero is a resting contact. Both are far above the
-// 1e-12 s location accuracy times any swing rate, far below anything physical.
-constexpr double kAtZero = 1e-9;     // [m] or [rad]
-constexpr double kApproach = 1e-9;   // [m/s] or [rad/s]
-constexpr double kTimeTol = 1e-12;   // event location [s]
-
-Vec2 q_of(const State& x) { return {x[0], x[1]}; }
-Vec2 qd_of(const State& x) { return {x[2], x[3]}; }
-SwingState swing_state(const State& x) { return {x[0], x[1], x[2], x[3]}; }
-
-// ---- The two dynamics paths behind one set of calls.
-Vec2 free_acc(const SwingSystem& s, const Vec2& q, const Vec2& qd, const JointTorques& tau) {
-  return s.path == DynamicsPath::coefficients
-             ? free_accelerations(s.coefficient_model, q, qd, tau)
-             : body_free_accelerations(s.body_model, q, qd, tau);
-}
-
-double locked_acc(const SwingSystem& s, double theta, double omega, const JointTorques& tau) {
-  return s.path == DynamicsPath::coefficients
-             ? locked_acceleration(s.coefficient_model, theta, tau)
-             : body_locked_acceleration(s.body_model, theta, omega, tau);
-}
-
-double unlock_acc(const SwingSystem& s, double theta, double omega, const JointTorques& tau) {
-  return s.path == DynamicsPath::coefficients
-             ? unlock_knee_acceleration(s.coefficient_model, theta, omega, tau)
-             : body_unlock_knee_acceleration(s.body_model, theta, omega, tau);
-}
-
-Mat2 mass_of(const SwingSystem& s, const Vec2& q) {
-  return s.path == DynamicsPath::coefficients
-             ? mass_matrix(s.coefficient_model.coeffs, q[0] - q[1])
-             : body_terms(s.body_model, q, Vec2::Zero()).mass;
-}
-
-double energy_of(const SwingSystem& s, const Vec2& q, const Vec2& qd) {
-  return s.path == DynamicsPath::coefficients ? energy(s.coefficient_model, q, qd)
-                                              : body_energy(s.body_model, q, qd);
-}
-
-JointForces forces_of(const SwingSystem& s, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
-  return s.path == DynamicsPath::coefficients ? joint_forces(s.coefficient_model, q, qd, qdd)
-                                              : body_joint_forces(s.body_model, q, qd, qdd);
-}
-
-Vec2 solve2(const Mat2& M, const Vec2& r) {
-  const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
-  return {(M(1, 1) * r[0] - M(0, 1) * r[1]) / det, (M(0, 0) * r[1] - M(1, 0) * r[0]) / det};
-}
-
-// The integrated right-hand side. Copied by value into Odeint; counts through
-// a pointer.
-struct Rhs {
-  const SwingSystem* sys;
-  const Scenario* sc;
-  bool locked;
-  long* evaluations;
-
-  void operator()(const State& x, State& dx, double t) const {
-    ++*evaluations;
-    const JointTorques tau = torques_at(sc->torques, t);
-    dx[0] = x[2];
-    dx[1] = x[3];
-    if (locked) {
-      const double a = locked_acc(*sys, x[0], x[2], tau);
-      dx[2] = a;
-      dx[3] = a;
-    } else {
-      const Vec2 a = free_acc(*sys, q_of(x), qd_of(x), tau);
-      dx[2] = a[0];
-      dx[3] = a[1];
-    }
-  }
-};
-
-}  // namespace
+// The driver's parts: the dynamics dispatch and right-hand side
+// (swing_dynamics.hpp), event location and the stop rules.
+using namespace detail;
 
 struct SimBuffers {
   using Dop853Stepper = Dop853<4, Rhs>;
@@ -163,11 +85,6 @@ SimWorkspace::SimWorkspace(SimWorkspace&&) noexcept = default;
 SimWorkspace& SimWorkspace::operator=(SimWorkspace&&) noexcept = default;
 
 namespace {
-
-struct GuardValue {
-  double g = 0.0;   // > 0 clear of the event
-  double gd = 0.0;  // its rate (unused for the unlock guard)
-};
 
 template <class Dense>
 class Driver {
@@ -273,26 +190,15 @@ class Driver {
   // After the events of one instant: the stop conditions and the cap.
   void check_stops(bool contact_happened) {
     if (stopped_) return;
-    const auto n = static_cast<long>(res_.events.size());
-    if (contact_happened && sc_.stop.first_contact)
-      stop(SimStatus::first_contact, "stopped at the first foot contact");
-    else if (sc_.stop.after_events > 0 && n >= sc_.stop.after_events)
-      stop(SimStatus::event_count, "stopped after " + std::to_string(n) + " events");
-    else if (n >= sc_.max_events)
-      stop(SimStatus::event_cap, "event cap of " + std::to_string(sc_.max_events) +
-                                     " events reached at t = " + std::to_string(t_) +
-                                     " s (chattering or a cascade of impacts)");
+    if (auto d = stop_after_events(sc_, res_.events.size(), contact_happened, t_))
+      stop(d->status, d->message);
   }
 
   void apply_lock() {
     const State before = x_;
     const double e0 = energy(x_);
-    // Plastic impact at the stop: hip angular momentum 1^T M q' is conserved
-    // and the leg moves on as one body, omega = 1^T M q' / 1^T M 1.
-    x_[1] = x_[0];
-    const Vec2 one(1.0, 1.0);
-    const Mat2 M = mass_of(sys_, q_of(x_));
-    const double omega = one.dot(M * qd_of(before)) / one.dot(M * one);
+    x_[1] = x_[0];  // the mass matrix of the straight leg
+    const double omega = knee_lock_rate(mass_of(sys_, q_of(x_)), qd_of(before));
     x_[2] = omega;
     x_[3] = omega;
     locked_ = true;
@@ -311,29 +217,14 @@ class Driver {
     const State before = x_;
     const bool locked_before = locked_;
     const double e0 = energy(x_);
-    const double eps = s.restitution;
-    const Vec2 q = q_of(x_), qd = qd_of(x_);
-    // Free impact: M dq' = Jn^T P with Jn q'+ = -eps Jn q'-.
+    const Vec2 q = q_of(x_);
     const Vec2 jn = foot_jacobian(sys_.coefficient_model, q).transpose() * s.normal;
-    const Mat2 M = mass_of(sys_, q);
-    const Vec2 minv_jn = solve2(M, jn);
-    const double impulse = -(1.0 + eps) * jn.dot(qd) / jn.dot(minv_jn);
-    const Vec2 qd_free = qd + impulse * minv_jn;
-    bool unlocked = false;
-    if (!locked_) {
-      x_[2] = qd_free[0];
-      x_[3] = qd_free[1];
-    } else if (s.knee == KneeImpact::impulse && qd_free[0] - qd_free[1] > 0.0) {
-      // The impulse flexes the knee: the stop takes no impulse and lets go.
-      x_[2] = qd_free[0];
-      x_[3] = qd_free[1];
-      locked_ = false;
-      unlocked = true;
-    } else {
-      // The lock holds: the 1-DoF impact of the straight leg.
-      x_[2] = -eps * x_[2];
-      x_[3] = x_[2];
-    }
+    const FootImpact impact =
+        foot_impact(mass_of(sys_, q), jn, qd_of(x_), s.restitution, locked_, s.knee);
+    x_[2] = impact.qd[0];
+    x_[3] = impact.qd[1];
+    locked_ = impact.locked;
+    const bool unlocked = impact.unlocked;
     record(EventKind::contact, surface, before, locked_before, e0);
     if (unlocked) record(EventKind::knee_unlock, -1, x_, true, energy(x_));
   }
@@ -404,42 +295,8 @@ class Driver {
                                  const GuardValue& v1) {
     auto g = [&](double t) { return guard_at(i, t).g; };
     auto gd = [&](double t) { return guard_at(i, t).gd; };
-    auto tol = [](double a, double b) { return std::abs(b - a) <= kTimeTol; };
-    std::uintmax_t iters = 200;
-    if (i == 0 && locked_) {
-      // Unlock: the stop's holding margin -kappa''_free turns negative;
-      // take the bracket end where the knee already flexes.
-      if (v0.g >= 0.0 && v1.g < 0.0) {
-        if (v0.g == 0.0) return t0;
-        const auto r = boost::math::tools::toms748_solve(g, t0, t1, v0.g, v1.g, tol, iters);
-        return r.second;
-      }
-      return std::nullopt;
-    }
-    double lo = t0, hi = t1, glo = v0.g, ghi = v1.g;
-    if (v1.g < 0.0) {
-      if (!(v0.g > 0.0)) {
-        // Leaving the boundary after an event: the guard first rises to a
-        // maximum, then falls through zero.
-        if (!(v0.gd > 0.0) || !(v1.gd < 0.0)) return t0;
-        iters = 200;
-        const auto m = boost::math::tools::toms748_solve(gd, t0, t1, v0.gd, v1.gd, tol, iters);
-        lo = m.first;
-        glo = g(lo);
-        if (!(glo > 0.0)) return t0;
-      }
-    } else if (v0.g > 0.0 && v0.gd < 0.0 && v1.gd > 0.0) {
-      // Grazing: a minimum inside the step; an event only if it dips below 0.
-      const auto m = boost::math::tools::toms748_solve(gd, t0, t1, v0.gd, v1.gd, tol, iters);
-      hi = m.second;
-      ghi = g(hi);
-      if (!(ghi < 0.0)) return std::nullopt;
-    } else {
-      return std::nullopt;
-    }
-    iters = 200;
-    const auto r = boost::math::tools::toms748_solve(g, lo, hi, glo, ghi, tol, iters);
-    return r.first;  // the side still clear of the event
+    if (i == 0 && locked_) return margin_crossing(t0, t1, v0, v1, g);
+    return gap_crossing(t0, t1, v0, v1, g, gd);
   }
 
   void refresh_guards() {
