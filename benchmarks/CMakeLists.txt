@@ -5,6 +5,7 @@ function(limbmatch_benchmark name)
   target_compile_options(${name} PRIVATE ${LIMBMATCH_WARNINGS})
   target_link_libraries(${name} PRIVATE limbmatch::limbmatch benchmark::benchmark_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE LIMBMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
 limbmatch_benchmark(dynamics_bench)

@@ -2,4 +2,3 @@
 # The cases benchmarks/run measures beside its Python comparators.
 limbmatch_benchmark(swing_scaling_bench)
 limbmatch_benchmark(search_scaling_bench)
-target_compile_definitions(search_scaling_bench PRIVATE LIMBMATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,15 +10,7 @@ namespace {
 
 using bench::sys_h;
 
-// problems/sys_h_swing.json
-Scenario toe_off() {
-  Scenario sc;
-  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
-  sc.duration = 2.0;
-  sc.sample_interval = 0.01;
-  sc.surfaces = {make_wall(0.3, 0.0, KneeImpact::rigid)};
-  return sc;
-}
+Scenario toe_off() { return bench::toe_off_scenario(); }
 
 // (The right-hand side alone is measured on both paths in swing_scaling_bench,
 // the coefficient path's functions in dynamics_bench.)

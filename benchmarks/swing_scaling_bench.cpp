@@ -30,12 +30,9 @@ using bench::sys_h;
 
 // The harness's swing: toe-off state of problems/sys_h_swing.json without the wall.
 Scenario swing_scenario(double tolerance, double sample_interval) {
-  Scenario sc;
-  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
-  sc.duration = 2.0;
+  Scenario sc = bench::toe_off_scenario();
+  sc.surfaces.clear();
   sc.sample_interval = sample_interval;
-  sc.gravity = 9.81;
-  sc.knee_lock = true;
   sc.tolerance = {tolerance, tolerance};
   return sc;
 }

@@ -341,11 +341,8 @@ TEST(Search, LightestSimilarDesignSwingsLikeTheReference) {
   EXPECT_LT(max_relative_residual(coefficients(design), job.target, MatchLevel::similar, d.lambda),
             1e-12);
 
-  Scenario sc;
-  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
+  Scenario sc = test::toe_off_scenario();
   sc.duration = 1.5;
-  sc.knee_lock = true;
-  sc.surfaces.push_back(make_wall(0.3, 0.0, KneeImpact::rigid));
   sc.tolerance = {1e-12, 1e-12};
   const SimResult ref = simulate(test::sys_h(), sc, DynamicsPath::bodies);
   const SimResult sim = simulate(design, sc, DynamicsPath::bodies);

@@ -15,13 +15,9 @@
 namespace limbmatch {
 namespace {
 
-constexpr double kDeg = 0.017453292519943295;
-
 // Sys H from toe-off with an inelastic wall at lambda = 0.3 m (problems/sys_h_swing.json).
 Scenario toe_off(double restitution = 0.0, KneeImpact knee = KneeImpact::rigid) {
-  Scenario sc;
-  sc.initial = {-20.0 * kDeg, 40.0 * kDeg, 0.5, 0.0};
-  sc.duration = 2.0;
+  Scenario sc = test::toe_off_scenario();
   sc.surfaces = {make_wall(0.3, restitution, knee)};
   return sc;
 }
@@ -111,11 +107,9 @@ TEST(Simulate, AReleasedKneeIsNotRelockedAtTheSameInstant) {
   Limb twin;
   twin.thigh = {0.6, {{4.000000000000014, 0.05}, {6.125000000000001, 0.4}}, {}};
   twin.shank = {0.5, {{0.7500000000000008, 0.2}, {1.999999999999998, 0.25}}, {}};
-  Scenario sc;
-  sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
+  Scenario sc = test::toe_off_scenario();
   sc.duration = 1.5;
   sc.sample_interval = 0.005;
-  sc.surfaces.push_back(make_wall(0.3, 0.0, KneeImpact::rigid));
   for (const auto stepper : {StepperKind::dop853, StepperKind::dopri5}) {
     sc.stepper = stepper;
     const SimResult r = simulate(twin, sc, DynamicsPath::bodies);

@@ -17,12 +17,8 @@
 
 namespace limbmatch::test {
 
-// Rasouli & Reed 2021, Table 1.
-inline Limb sys_h() {
-  Limb limb;
-  limb.thigh = {0.6, {{4.0, 0.2}, {3.5, 0.4}}, {}};
-  limb.shank = {0.5, {{2.0, 0.1}, {1.5, 0.3}}, {}};
-  return limb;
+inline std::string source_path(const std::string& relative) {
+  return std::string(LIMBMATCH_SOURCE_DIR) + "/" + relative;
 }
 
 // Dantchev et al. 2025, Table 1 (inertia about the proximal joint).
@@ -33,9 +29,6 @@ inline Limb dantchev_table1() {
   return limb;
 }
 
-inline std::string source_path(const std::string& relative) {
-  return std::string(LIMBMATCH_SOURCE_DIR) + "/" + relative;
-}
 
 struct CommandResult {
   int exit_code = -1;
@@ -112,6 +105,26 @@ inline SearchJob load_search_job(const std::string& relative) {
   SearchJob job = parse_search_job(load_json_file(source_path(relative)), diag);
   diag.throw_if_any(relative);
   return job;
+}
+
+}  // namespace limbmatch::test
+
+#include "limbmatch/io/limb_json.hpp"
+#include "limbmatch/io/scenario_json.hpp"
+
+namespace limbmatch::test {
+
+// Rasouli & Reed 2021, Table 1, as shipped (problems/sys_h.json).
+inline Limb sys_h() { return load_limb_file(source_path("problems/sys_h.json")); }
+
+// Sys H's swing from toe-off with the inelastic wall at 0.3 m, as shipped
+// (problems/sys_h_swing.json); tests change what they study from there.
+inline Scenario toe_off_scenario() {
+  const Json doc = load_json_file(source_path("problems/sys_h_swing.json"));
+  Diagnostics diag;
+  Scenario sc = parse_scenario(doc.at("scenario"), "scenario", diag);
+  diag.throw_if_any("problems/sys_h_swing.json");
+  return sc;
 }
 
 }  // namespace limbmatch::test

@@ -32,6 +32,27 @@ Limb similar_design(const Coefficients& t, double lambda) {
   return limb;
 }
 
+// The library's default scenarios are the shipped toe-off swing
+// (problems/sys_h_swing.json): the same state, lock and wall.
+TEST(Verify, DefaultScenariosAreTheShippedToeOffSwing) {
+  const Scenario shipped = test::toe_off_scenario();
+  const std::vector<Scenario> defaults = default_verify_scenarios();
+  ASSERT_EQ(defaults.size(), 2u);
+  for (const Scenario& sc : defaults) {
+    EXPECT_EQ(sc.initial.hip, shipped.initial.hip);
+    EXPECT_EQ(sc.initial.knee, shipped.initial.knee);
+    EXPECT_EQ(sc.initial.hip_rate, shipped.initial.hip_rate);
+    EXPECT_EQ(sc.initial.knee_rate, shipped.initial.knee_rate);
+    EXPECT_EQ(sc.knee_lock, shipped.knee_lock);
+    EXPECT_EQ(sc.gravity, shipped.gravity);
+  }
+  EXPECT_TRUE(defaults[0].surfaces.empty());
+  ASSERT_EQ(defaults[1].surfaces.size(), 1u);
+  EXPECT_EQ(defaults[1].surfaces[0].point, shipped.surfaces[0].point);
+  EXPECT_EQ(defaults[1].surfaces[0].normal, shipped.surfaces[0].normal);
+  EXPECT_EQ(defaults[1].surfaces[0].restitution, shipped.surfaces[0].restitution);
+}
+
 TEST(Verify, KinematicTwinPassesKinematicButNotFull) {
   const Limb ref = test::sys_h();
   const Limb twin = test::kinematic_twin(coefficients(ref), 0.6, 0.5, 0.3, 0.5, 0.2, 0.45);
