@@ -50,8 +50,11 @@ namespace dop853_tableau {
       {0.03183464816350214, 0, 0, 0, 0, 0.028300909672366776, 0.053541988307438566, -0.05492374857139099, 0, 0, -0.00010834732869724932, 0.0003825710908356584, -0.00034046500868740456, 0.1413124436746325, 0, 0},
       {-0.42889630158379194, 0, 0, 0, 0, -4.697621415361164, 7.683421196062599, 4.06898981839711, 0.3567271874552811, 0, 0, 0, -0.0013990241651590145, 2.9475147891527724, -9.15095847217987, 0},
   }};
-  inline constexpr std::array<double, 16> kE5 = {0.01312004499419488, 0, 0, 0, 0, -1.2251564463762044, -0.4957589496572502, 1.6643771824549864, -0.35032884874997366, 0.3341791187130175, 0.08192320648511571, -0.022355307863886294, 0, 0, 0, 0};
-  inline constexpr std::array<double, 16> kE3 = {-0.18980075407240762, 0, 0, 0, 0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, -0.4226823213237919, -0.1521609496625161, 0.20136540080403034, 0.02265179219836082, 0, 0, 0, 0};
+  // Error estimators: row 0 the 5th-order one, row 1 the 3rd-order one.
+  inline constexpr std::array<std::array<double, 16>, 2> kE = {{
+      {0.01312004499419488, 0, 0, 0, 0, -1.2251564463762044, -0.4957589496572502, 1.6643771824549864, -0.35032884874997366, 0.3341791187130175, 0.08192320648511571, -0.022355307863886294, 0, 0, 0, 0},
+      {-0.18980075407240762, 0, 0, 0, 0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, -0.4226823213237919, -0.1521609496625161, 0.20136540080403034, 0.02265179219836082, 0, 0, 0, 0},
+  }};
   inline constexpr std::array<std::array<double, 16>, 4> kD = {{
       {-8.428938276109013, 0, 0, 0, 0, 0.5667149535193777, -3.0689499459498917, 2.38466765651207, 2.117034582445028, -0.871391583777973, 2.2404374302607883, 0.6315787787694688, -0.08899033645133331, 18.148505520854727, -9.194632392478356, -4.436036387594894},
       {10.427508642579134, 0, 0, 0, 0, 242.28349177525817, 165.20045171727028, -374.5467547226902, -22.113666853125306, 7.733432668472264, -30.674084731089398, -9.332130526430229, 15.697238121770845, -31.139403219565178, -9.35292435884448, 35.81684148639408},
@@ -154,23 +157,26 @@ class Dop853 {
   // three square roots: cheaper than std::pow, equal to round-off.
   static double inverse_eighth_root(double err) { return 1.0 / std::sqrt(std::sqrt(std::sqrt(err))); }
 
-  // x0 + h sum_j W[j] k[j] over the nonzero weights of a tableau row; the
-  // zeros are dropped at compile time.
-  template <const std::array<double, 16>& W, std::size_t... J>
+  // sum_j T[Row][j] k[j] over the nonzero weights of a tableau row; the
+  // zeros are dropped at compile time. (The table and the row index are
+  // template arguments apart: a reference to an array element is no valid
+  // template argument for every compiler.)
+  template <const auto& T, std::size_t Row, std::size_t... J>
   double weighted(std::size_t i, std::index_sequence<J...>) const {
     double sum = 0.0;
-    ([&] { if constexpr (W[J] != 0.0) sum += W[J] * k_[J][i]; }(), ...);
+    ([&] { if constexpr (T[Row][J] != 0.0) sum += T[Row][J] * k_[J][i]; }(), ...);
     return sum;
   }
-  template <const std::array<double, 16>& W, std::size_t Count>
+  // x0 + h sum_j A[Row][j] k[j] over the first Count stages.
+  template <std::size_t Row, std::size_t Count>
   void stage_state(double h, State& y) const {
     for (std::size_t i = 0; i < N; ++i)
-      y[i] = x_[i] + h * weighted<W>(i, std::make_index_sequence<Count>{});
+      y[i] = x_[i] + h * weighted<dop853_tableau::kA, Row>(i, std::make_index_sequence<Count>{});
   }
   template <std::size_t S>
   void stage(const System& sys, double t0, double h) {
     State y;
-    stage_state<dop853_tableau::kA[S], S>(h, y);
+    stage_state<S, S>(h, y);
     sys(y, k_[S], t0 + dop853_tableau::kC[S] * h);
   }
   template <std::size_t... S>
@@ -182,7 +188,7 @@ class Dop853 {
   // derivative k[12].
   void trial_step(const System& sys, double h, State& x_new) {
     stages(sys, t_, h, std::make_index_sequence<11>{});
-    stage_state<dop853_tableau::kA[12], 12>(h, x_new);
+    stage_state<12, 12>(h, x_new);
     sys(x_new, k_[12], t_ + h);
   }
 
@@ -214,8 +220,8 @@ class Dop853 {
     const auto seq = std::make_index_sequence<13>{};
     for (std::size_t i = 0; i < N; ++i) {
       const double scale = atol_ + rtol_ * std::max(std::abs(x_[i]), std::abs(x_new[i]));
-      const double d5 = weighted<dop853_tableau::kE5>(i, seq) / scale;
-      const double d3 = weighted<dop853_tableau::kE3>(i, seq) / scale;
+      const double d5 = weighted<dop853_tableau::kE, 0>(i, seq) / scale;
+      const double d3 = weighted<dop853_tableau::kE, 1>(i, seq) / scale;
       e5 += d5 * d5;
       e3 += d3 * d3;
     }
@@ -234,7 +240,7 @@ class Dop853 {
       constexpr std::size_t S = decltype(s_const)::value;
       State y;
       for (std::size_t i = 0; i < N; ++i)
-        y[i] = x_old_[i] + h * weighted<dop853_tableau::kA[S]>(i, std::make_index_sequence<S>{});
+        y[i] = x_old_[i] + h * weighted<dop853_tableau::kA, S>(i, std::make_index_sequence<S>{});
       sys(y, k_[S], t_old_ + dop853_tableau::kC[S] * h);
     };
     extra(std::integral_constant<std::size_t, 13>{});
@@ -246,10 +252,10 @@ class Dop853 {
       F_[0][i] = dy;
       F_[1][i] = h * k_[0][i] - dy;
       F_[2][i] = 2.0 * dy - h * (k_[12][i] + k_[0][i]);
-      F_[3][i] = h * weighted<dop853_tableau::kD[0]>(i, seq);
-      F_[4][i] = h * weighted<dop853_tableau::kD[1]>(i, seq);
-      F_[5][i] = h * weighted<dop853_tableau::kD[2]>(i, seq);
-      F_[6][i] = h * weighted<dop853_tableau::kD[3]>(i, seq);
+      F_[3][i] = h * weighted<dop853_tableau::kD, 0>(i, seq);
+      F_[4][i] = h * weighted<dop853_tableau::kD, 1>(i, seq);
+      F_[5][i] = h * weighted<dop853_tableau::kD, 2>(i, seq);
+      F_[6][i] = h * weighted<dop853_tableau::kD, 3>(i, seq);
     }
     std::swap(k_[0], k_old0_);  // k_[0] is again the next step's first stage
     dense_ready_ = true;
