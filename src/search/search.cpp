@@ -305,7 +305,8 @@ std::vector<KeptDesign> refinement_starts(const DesignSpace& space, const Search
     return a.first != b.first ? a.first < b.first : earlier(a.second, b.second);
   });
   std::vector<KeptDesign> out;
-  for (const auto& [v, d] : all) {
+  for (const auto& ranked : all) {
+    const KeptDesign& d = ranked.second;  // (not a structured binding: lambdas capture it)
     if (out.size() == n) break;
     if (std::none_of(out.begin(), out.end(), [&](const KeptDesign& o) { return o.index == d.index; }))
       out.push_back(d);
