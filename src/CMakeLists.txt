@@ -54,3 +54,5 @@ add_executable(limbmatch
   cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)
+# build/limbmatch, as the scripts and the documents call it.
+set_target_properties(limbmatch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
