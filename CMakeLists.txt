@@ -11,6 +11,10 @@ endif()
 
 option(LIMBMATCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LIMBMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(LIMBMATCH_WITH_IPOPT
+       "Build the Ipopt refinement backend (a module loaded on first use; needs pkg-config ipopt)" ON)
+
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
@@ -18,9 +22,24 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(PkgConfig REQUIRED)
-# Ipopt 3.11 ships no CMake config; its headers need HAVE_CSTDDEF.
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+set(LIMBMATCH_HAVE_IPOPT OFF)
+if(LIMBMATCH_WITH_IPOPT)
+  # Ipopt 3.11 ships no CMake config.
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+  endif()
+  if(IPOPT_FOUND)
+    set(LIMBMATCH_HAVE_IPOPT ON)
+  else()
+    message(WARNING "LIMBMATCH_WITH_IPOPT: pkg-config finds no ipopt (Debian: coinor-libipopt-dev);"
+                    " building without the Ipopt backend")
+  endif()
+endif()
+message(STATUS "limbmatch: Ipopt backend ${LIMBMATCH_HAVE_IPOPT}")
+# Where the module goes, in the build tree and below the install prefix.
+set(LIMBMATCH_IPOPT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/limbmatch)
+
 
 # Warnings for project code only (dependencies are included as SYSTEM).
 set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)

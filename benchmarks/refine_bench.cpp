@@ -27,6 +27,11 @@ struct SysHFixture {
 };
 
 void run(benchmark::State& state, Solver solver) {
+  // Also loads the Ipopt module (on first use) outside the timed loop.
+  if (const SolverAvailability a = solver_availability(solver); !a.available) {
+    state.SkipWithError(("unavailable: " + a.detail).c_str());
+    return;
+  }
   const SysHFixture fx;
   const Objective obj{ObjectiveKind::min_mass, {}};
   RefineReport r;

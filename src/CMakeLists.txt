@@ -22,9 +22,10 @@ limbmatch_layer(sim
 limbmatch_layer(search
   SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
-          search/refine_ipopt.cpp
+          search/ipopt_module.cpp
   LAYERS model
-  PRIVATE TBB::tbb NLopt::nlopt PkgConfig::IPOPT)
+  PRIVATE TBB::tbb NLopt::nlopt ${CMAKE_DL_LIBS})
+include(${PROJECT_SOURCE_DIR}/cmake/ipopt_module.cmake)
 
 limbmatch_layer(verify
   SOURCES verify/verify.cpp

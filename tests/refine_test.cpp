@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +86,16 @@ void expect_feasible(const RefineReport& r, const std::string& what) {
   EXPECT_TRUE(admissible(space, r.x, 1e-9)) << what;
 }
 
+// Ipopt is an optional module (CMake option LIMBMATCH_WITH_IPOPT): without
+// it a test that compares with Ipopt stops here, skipped, after the checks of
+// SLSQP before it have run.
+#define SKIP_WITHOUT_IPOPT()                                                \
+  do {                                                                      \
+    if (const SolverAvailability a = solver_availability(Solver::ipopt);    \
+        !a.available)                                                       \
+      GTEST_SKIP() << "Ipopt unavailable: " << a.detail;                    \
+  } while (false)
+
 struct LevelCase {
   MatchLevel level;
   ObjectiveKind kind;
@@ -116,6 +128,7 @@ TEST_P(SysHRefine, SlsqpAndIpoptBeatTheGridAndAgree) {
   const Solver solvers[2] = {Solver::nlopt_slsqp, Solver::ipopt};
   for (int s = 0; s < 2; ++s)
     for (std::size_t k = 0; k < starts; ++k) {
+      if (solvers[s] == Solver::ipopt) SKIP_WITHOUT_IPOPT();
       const RefineReport r = refine(space, kTarget, match, obj, grid[k], solvers[s], options);
       const std::string what = to_string(solvers[s]) + " start " + std::to_string(k);
       expect_feasible(r, what);
@@ -165,6 +178,7 @@ TEST(SysHRefineClosest, SlsqpAndIpoptAgree) {
     const Solver solvers[2] = {Solver::nlopt_slsqp, Solver::ipopt};
     for (int s = 0; s < 2; ++s)
       for (std::size_t k = 0; k < std::min<std::size_t>(4, grid.size()); ++k) {
+        if (solvers[s] == Solver::ipopt) SKIP_WITHOUT_IPOPT();
         const RefineReport r = refine(space, kTarget, {level, {1, 1}}, obj, grid[k], solvers[s], {});
         expect_feasible(r, to_string(solvers[s]));
         best[s] = std::min(best[s], r.objective);
@@ -197,16 +211,17 @@ TEST(SysHRefineClosest, LinkConstraintActive) {
   for (const auto& c : cases) {
     const Objective obj{ObjectiveKind::closest, c.target};
     const RefineReport s = refine(space, kTarget, {}, obj, sys_h, Solver::nlopt_slsqp, {});
-    const RefineReport i = refine(space, kTarget, {}, obj, sys_h, Solver::ipopt, {});
     expect_feasible(s, "SLSQP");
-    expect_feasible(i, "Ipopt");
     const double reach = s.x[c.position] + s.x[c.position + 2];
+    EXPECT_NEAR(reach, c.length, 1e-9);
+    SKIP_WITHOUT_IPOPT();
+    const RefineReport i = refine(space, kTarget, {}, obj, sys_h, Solver::ipopt, {});
+    expect_feasible(i, "Ipopt");
     std::printf("[ measured ] closest past the end of the link: SLSQP %.12g (outer mass at %.12g m "
                 "of %.2g m, %d evaluations), Ipopt %.12g\n",
                 s.objective, reach, c.length, s.evaluations, i.objective);
     // Active: the outer mass sits at the joint, to the feasibility tolerance
-    // (Ipopt, an interior method, ends within ~its tol inside).
-    EXPECT_NEAR(reach, c.length, 1e-9);
+    // (SLSQP above; Ipopt, an interior method, ends within ~its tol inside).
     EXPECT_NEAR(i.x[c.position] + i.x[c.position + 2], c.length, 1e-7);
     EXPECT_LE(std::abs(s.objective - i.objective), 1e-8 * std::max(1.0, i.objective));
   }
@@ -258,6 +273,7 @@ TEST(SimilarRefine, LightestDesignWithSocketScalesTheReference) {
   const Solver solvers[2] = {Solver::nlopt_slsqp, Solver::ipopt};
   for (int s = 0; s < 2; ++s)
     for (std::size_t k = 0; k < std::min<std::size_t>(4, grid.size()); ++k) {
+      if (solvers[s] == Solver::ipopt) SKIP_WITHOUT_IPOPT();
       const RefineReport r = refine(space, kTarget, match, obj, grid[k], solvers[s], {});
       const std::string what = to_string(solvers[s]) + " start " + std::to_string(k);
       expect_feasible(r, what);
@@ -353,6 +369,36 @@ TEST(RefineCobyla, ReportsWhatItReaches) {
   if (r.max_residual <= 1e-9) {
     EXPECT_GE(r.objective, slsqp.objective - 1e-6);
   }
+}
+
+// The Ipopt module is looked up once per process; tests/search.cmake runs
+// this suite a second time with LIMBMATCH_IPOPT_MODULE naming a missing file.
+TEST(RefineModule, NloptIsAlwaysAvailable) {
+  EXPECT_TRUE(solver_available(Solver::nlopt_slsqp));
+  EXPECT_TRUE(solver_available(Solver::nlopt_cobyla));
+  std::printf("[ measured ] ipopt: %s\n", solver_availability(Solver::ipopt).detail.c_str());
+}
+
+// Available, it names the module loaded; unavailable, an Ipopt solve fails
+// with the reason and leaves the start as it was.
+TEST(RefineModule, IpoptRunsOrSaysWhyNot) {
+  const SolverAvailability ipopt = solver_availability(Solver::ipopt);
+  ASSERT_FALSE(ipopt.detail.empty());
+  const DesignVector sys_h{4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};
+  RefineReport r;
+  EXPECT_NO_THROW(r = refine(sys_h_space(), kTarget, {}, {}, sys_h, Solver::ipopt, {}));
+  if (ipopt.available) {
+    EXPECT_TRUE(std::filesystem::exists(ipopt.detail)) << ipopt.detail;
+    EXPECT_EQ(r.status, RefineStatus::converged) << r.message;
+    return;
+  }
+  if (const char* env = std::getenv("LIMBMATCH_IPOPT_MODULE")) {
+    EXPECT_NE(ipopt.detail.find(env), std::string::npos) << ipopt.detail;
+  }
+  EXPECT_EQ(r.status, RefineStatus::failed);
+  EXPECT_NE(r.message.find("Ipopt is not available: " + ipopt.detail), std::string::npos)
+      << r.message;
+  EXPECT_EQ(r.x, sys_h);
 }
 
 }  // namespace

@@ -5,3 +5,14 @@ limbmatch_test(enumerate_test)
 limbmatch_test(count_test)
 limbmatch_test(search_regression_test)
 limbmatch_test(search_json_test)
+
+# Both suites again as if the Ipopt module were missing (LIMBMATCH_IPOPT_MODULE
+# names a file that does not exist): the comparisons with Ipopt skip, an Ipopt
+# solve fails saying why, the default solvers leave Ipopt out with a note and
+# a job naming it is refused.
+foreach(suite refine search_json)
+  add_test(NAME ${suite}_test.WithoutIpoptModule COMMAND ${suite}_test)
+  set_tests_properties(${suite}_test.WithoutIpoptModule PROPERTIES
+    ENVIRONMENT "LIMBMATCH_IPOPT_MODULE=${CMAKE_CURRENT_BINARY_DIR}/no_such_ipopt_module.so"
+    TIMEOUT 300)
+endforeach()

@@ -67,6 +67,34 @@ TEST(SearchJson, DefaultsForEverythingButReferenceAndDesign) {
   EXPECT_TRUE(has_problem(empty, "design", "")) << dump_problems(empty);
 }
 
+// Ipopt is an optional module (solver_available). Where it runs, the default
+// solvers are SLSQP and Ipopt; where it does not (a build without it, or
+// tests/search.cmake's second run with LIMBMATCH_IPOPT_MODULE naming a
+// missing file), the defaults leave it out with a note and a job that names
+// it is refused at the solver's path.
+TEST(SearchJson, DefaultSolversAreThoseThatRunHere) {
+  Json doc = base_job();
+  doc.erase("refine");
+  Diagnostics diag;
+  const SearchJob job = parse_search_job(doc, diag);
+  ASSERT_TRUE(diag.empty()) << dump_problems(doc);
+  const SolverAvailability ipopt = solver_availability(Solver::ipopt);
+  if (ipopt.available) {
+    EXPECT_EQ(job.refine.solvers, (std::vector<Solver>{Solver::nlopt_slsqp, Solver::ipopt}));
+    EXPECT_TRUE(job.notes.empty());
+    return;
+  }
+  EXPECT_EQ(job.refine.solvers, std::vector<Solver>{Solver::nlopt_slsqp});
+  ASSERT_EQ(job.notes.size(), 1u);
+  EXPECT_NE(job.notes[0].find("ipopt left out of the defaults: " + ipopt.detail), std::string::npos)
+      << job.notes[0];
+  doc["refine"] = {{"solvers", {"nlopt_slsqp", "ipopt"}}};
+  EXPECT_TRUE(has_problem(doc, "refine.solvers[1]", "ipopt is not available: " + ipopt.detail))
+      << dump_problems(doc);
+  doc["refine"]["enabled"] = false;  // not refined: nothing to refuse
+  EXPECT_TRUE(problems_of(doc).empty()) << dump_problems(doc);
+}
+
 TEST(SearchJson, UnknownKeysReportedVerifyAndOutputAccepted) {
   Json doc = base_job();
   doc["verify"] = {{"enabled", true}};
@@ -196,16 +224,19 @@ namespace {
 // With refinement enabled, every objective gets a solve per start and solver,
 // each at least as good as the grid's best (the start is feasible) and
 // satisfying the equalities to the refinement's acceptance tolerance.
+// Without the Ipopt module, SLSQP alone.
 TEST(SearchCli, RefinesFromTheBestGridDesigns) {
+  const bool ipopt = solver_available(Solver::ipopt);
   Json doc = base_job();
   doc["objectives"] = {"min_mass", "max_ratio"};
-  doc["refine"] = {{"enabled", true}, {"solvers", {"nlopt_slsqp", "ipopt"}}, {"starts", 2}};
+  doc["refine"] = {{"enabled", true}, {"solvers", {"nlopt_slsqp"}}, {"starts", 2}};
+  if (ipopt) doc["refine"]["solvers"].push_back("ipopt");
   const auto r = test::run_cli("search " + test::write_temp("refine_job.json", doc.dump()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(r.out);
   ASSERT_EQ(j["refine"].size(), 2u);
   for (const auto& o : j["refine"]) {
-    ASSERT_EQ(o["solves"].size(), 4u);
+    ASSERT_EQ(o["solves"].size(), ipopt ? 4u : 2u);
     const double grid = o["grid_best"].get<double>();
     for (const auto& s : o["solves"]) {
       EXPECT_EQ(s["status"], "converged") << s.dump();

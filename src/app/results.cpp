@@ -53,6 +53,7 @@ Json results_json(const Job& job, const RunReport& report) {
   j["limbmatch_version"] = LIMBMATCH_VERSION;
   j["job"] = resolved_job_json(job);
   j["source"] = job.source;
+  if (!s.notes.empty()) j["notes"] = s.notes;
   j["threads"] = report.threads;
   j["interrupted"] = report.interrupted;
   j["finished"] = report.finished;

@@ -187,8 +187,24 @@ std::vector<Objective> parse_objectives(const Json* j, const std::string& path,
   return out;
 }
 
+// Refinement by default uses the solvers that can run here: Ipopt is an
+// optional module (solver_available), left out with a note when missing.
+void drop_unavailable_solvers(SearchJob& job) {
+  if (!job.refine_enabled) return;
+  std::erase_if(job.refine.solvers, [&](Solver s) {
+    const SolverAvailability a = solver_availability(s);
+    if (!a.available)
+      job.notes.push_back("refine.solvers: " + to_string(s) + " left out of the defaults: " +
+                          a.detail);
+    return !a.available;
+  });
+}
+
 void parse_refine(const Json* j, const std::string& path, SearchJob& job, Diagnostics& diag) {
-  if (!j) return;
+  if (!j) {
+    drop_unavailable_solvers(job);
+    return;
+  }
   ObjectReader r(*j, path, diag);
   job.refine_enabled = r.boolean("enabled", true);
   if (const Json* s = r.array("solvers", false)) {
@@ -201,7 +217,12 @@ void parse_refine(const Json* j, const std::string& path, SearchJob& job, Diagno
       else
         diag.add(index_path(r.path("solvers"), i),
                  "must be \"nlopt_slsqp\", \"nlopt_cobyla\" or \"ipopt\"");
+      if (name == "ipopt" && job.refine_enabled)
+        if (const SolverAvailability a = solver_availability(Solver::ipopt); !a.available)
+          diag.add(index_path(r.path("solvers"), i), "ipopt is not available: " + a.detail);
     }
+  } else {
+    drop_unavailable_solvers(job);
   }
   const long long starts = r.integer("starts", static_cast<long long>(job.refine.starts));
   r.require("starts", starts >= 1, "must be >= 1");

@@ -18,6 +18,13 @@ std::string to_string(Solver s) {
   return "unknown";
 }
 
+SolverAvailability solver_availability(Solver s) {
+  if (s == Solver::ipopt) return ipopt_availability();
+  return {true, "NLopt, linked in"};
+}
+
+bool solver_available(Solver s) { return solver_availability(s).available; }
+
 std::string to_string(RefineStatus s) {
   switch (s) {
     case RefineStatus::converged: return "converged";

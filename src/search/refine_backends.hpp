@@ -1,5 +1,6 @@
-// The solver backends behind refine() (refine_nlopt.cpp, refine_ipopt.cpp):
-// internal to the search layer.
+// The solver backends behind refine() (refine_nlopt.cpp; ipopt_module.cpp,
+// which loads the Ipopt module built from refine_ipopt.cpp): internal to the
+// search layer.
 #pragma once
 
 #include <string>
@@ -23,7 +24,9 @@ struct SolverOutcome {
 // x0 must lie within the problem's bounds.
 SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double>& x0,
                           Solver solver, const RefineOptions& options);
+// Loads the Ipopt module on first use; `failed` with the reason if it cannot.
 SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double>& x0,
                           const RefineOptions& options);
+SolverAvailability ipopt_availability();
 
 }  // namespace limbmatch

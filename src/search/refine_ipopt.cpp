@@ -1,5 +1,7 @@
-// Ipopt adapter: the design problem as a TNLP with dense exact first and
-// second derivatives (the problems have at most a few tens of variables).
+// Ipopt adapter, built as the module limbmatch_ipopt.so (loaded on first use
+// by ipopt_module.cpp): the dense NLP of ipopt_module.hpp as a TNLP with
+// exact first and second derivatives (the design problems have at most a few
+// tens of variables). It links Ipopt and nothing of limbmatch.
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
@@ -7,10 +9,10 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <string>
 #include <vector>
 
-#include "limbmatch/search/refine.hpp"
-#include "refine_backends.hpp"
+#include "ipopt_module.hpp"
 
 namespace limbmatch {
 
@@ -21,13 +23,12 @@ using Ipopt::Number;
 
 class DesignTnlp : public Ipopt::TNLP {
  public:
-  DesignTnlp(const DesignProblem& p, const std::vector<double>& x0)
-      : p_(p), x0_(x0), x_(x0), c_(p.constraint_count()), jac_(p.constraint_count() * p.variable_count),
-        hess_(p.variable_count * p.variable_count) {}
+  explicit DesignTnlp(const limbmatch_nlp& p)
+      : p_(p), x_(p.x0, p.x0 + p.n), c_(p.m), hess_(p.n * p.n) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
-    n = static_cast<Index>(p_.variable_count);
-    m = static_cast<Index>(p_.constraint_count());
+    n = static_cast<Index>(p_.n);
+    m = static_cast<Index>(p_.m);
     nnz_jac = n * m;
     nnz_h = n * (n + 1) / 2;
     style = C_STYLE;
@@ -35,42 +36,33 @@ class DesignTnlp : public Ipopt::TNLP {
   }
 
   bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
-    std::copy(p_.lower.begin(), p_.lower.begin() + n, xl);
-    std::copy(p_.upper.begin(), p_.upper.begin() + n, xu);
-    const std::size_t meq = p_.equalities.size();
-    for (std::size_t i = 0; i < static_cast<std::size_t>(m); ++i) {
-      if (i < meq) {
-        gl[i] = gu[i] = 0.0;
-      } else {
-        // Ipopt takes |bound| >= 1e19 as no bound.
-        const LinkInequality& g = p_.inequalities[i - meq];
-        gl[i] = std::isfinite(g.lo) ? g.lo / g.length : -1e20;
-        gu[i] = std::isfinite(g.hi) ? g.hi / g.length : 1e20;
-      }
-    }
+    std::copy(p_.x_lower, p_.x_lower + n, xl);
+    std::copy(p_.x_upper, p_.x_upper + n, xu);
+    std::copy(p_.g_lower, p_.g_lower + m, gl);
+    std::copy(p_.g_upper, p_.g_upper + m, gu);
     return true;
   }
 
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
                           bool init_lambda, Number*) override {
     if (init_z || init_lambda) return false;  // only a primal start is offered
-    if (init_x) std::copy(x0_.begin(), x0_.begin() + n, x);
+    if (init_x) std::copy(p_.x0, p_.x0 + n, x);
     return true;
   }
 
   bool eval_f(Index, const Number* x, bool, Number& obj) override {
-    obj = problem_objective(p_, x);
+    obj = p_.objective(p_.context, x);
     ++evaluations_;
     return std::isfinite(obj);
   }
 
   bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
-    problem_objective_gradient(p_, x, grad);
+    p_.gradient(p_.context, x, grad);
     return true;
   }
 
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
-    problem_constraints(p_, x, c_.data());
+    p_.constraints(p_.context, x, c_.data());
     std::copy(c_.begin(), c_.begin() + m, g);
     return true;
   }
@@ -85,7 +77,7 @@ class DesignTnlp : public Ipopt::TNLP {
         }
       return true;
     }
-    problem_jacobian(p_, x, values);  // dense row-major, the structure above
+    p_.jacobian(p_.context, x, values);  // dense row-major, the structure above
     return true;
   }
 
@@ -99,7 +91,7 @@ class DesignTnlp : public Ipopt::TNLP {
         }
       return true;
     }
-    problem_lagrangian_hessian(p_, x, sigma, lambda, hess_.data());
+    p_.hessian(p_.context, x, sigma, lambda, hess_.data());
     for (Index i = 0, k = 0; i < n; ++i)
       for (Index j = 0; j <= i; ++j, ++k) values[k] = hess_[static_cast<std::size_t>(i * n + j)];
     return true;
@@ -115,8 +107,8 @@ class DesignTnlp : public Ipopt::TNLP {
   int evaluations() const { return evaluations_; }
 
  private:
-  const DesignProblem& p_;
-  std::vector<double> x0_, x_, c_, jac_, hess_;
+  const limbmatch_nlp& p_;
+  std::vector<double> x_, c_, hess_;
   int evaluations_ = 0;
 };
 
@@ -146,58 +138,76 @@ std::string status_name(Ipopt::ApplicationReturnStatus s) {
   return "Ipopt status " + std::to_string(static_cast<int>(s));
 }
 
-RefineStatus map_status(Ipopt::ApplicationReturnStatus s) {
+limbmatch_nlp_status map_status(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level: return RefineStatus::converged;
-    case Ipopt::Infeasible_Problem_Detected: return RefineStatus::infeasible;
+    case Ipopt::Solved_To_Acceptable_Level: return LIMBMATCH_NLP_CONVERGED;
+    case Ipopt::Infeasible_Problem_Detected: return LIMBMATCH_NLP_INFEASIBLE;
     case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded: return RefineStatus::max_iterations;
-    default: return RefineStatus::failed;
+    case Ipopt::Maximum_CpuTime_Exceeded: return LIMBMATCH_NLP_MAX_ITERATIONS;
+    default: return LIMBMATCH_NLP_FAILED;
   }
+}
+
+void set_message(limbmatch_nlp_outcome& out, const std::string& text) {
+  const std::size_t n = std::min(text.size(), sizeof out.message - 1);
+  std::copy(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(n), out.message);
+  out.message[n] = '\0';
+}
+
+void solve(const limbmatch_nlp& nlp, const limbmatch_ipopt_settings& settings,
+           limbmatch_nlp_outcome& out) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("sb", "yes");  // no banner
+  o.SetNumericValue("tol", settings.tol);
+  o.SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
+  // Keep the bounds exact: Ipopt relaxes them by 1e-8 by default, and
+  // projecting back afterwards would break the equalities at that level.
+  o.SetNumericValue("bound_relax_factor", 0.0);
+  o.SetIntegerValue("max_iter", settings.max_iter);
+  // MUMPS over-allocates 1000 % by default; the systems here are tiny.
+  o.SetIntegerValue("mumps_mem_percent", 100);
+  o.SetStringValue("hessian_approximation", "exact");
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+    set_message(out, "Ipopt initialisation failed");
+    return;
+  }
+  Ipopt::SmartPtr<DesignTnlp> tnlp = new DesignTnlp(nlp);
+  const Ipopt::ApplicationReturnStatus s =
+      app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+  out.status = map_status(s);
+  set_message(out, status_name(s));
+  if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); Ipopt::IsValid(stats))
+    out.iterations = stats->IterationCount();
+  out.evaluations = tnlp->evaluations();
+  if (tnlp->x().size() == nlp.n) std::copy(tnlp->x().begin(), tnlp->x().end(), out.x);
 }
 
 }  // namespace
 
-SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          const RefineOptions& options) {
-  SolverOutcome out;
-  out.x = x0;
+}  // namespace limbmatch
+
+// The module's one exported symbol (every other is hidden).
+extern "C" __attribute__((visibility("default"))) int limbmatch_ipopt_solve(
+    int abi, const limbmatch_nlp* nlp, const limbmatch_ipopt_settings* settings,
+    limbmatch_nlp_outcome* out) {
+  if (abi != LIMBMATCH_IPOPT_ABI) return 0;
+  if (!nlp) return 1;  // the loader's probe
+  out->status = LIMBMATCH_NLP_FAILED;
+  out->iterations = out->evaluations = 0;
+  out->message[0] = '\0';
+  std::copy(nlp->x0, nlp->x0 + nlp->n, out->x);
   try {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    Ipopt::OptionsList& o = *app->Options();
-    o.SetIntegerValue("print_level", 0);
-    o.SetStringValue("sb", "yes");  // no banner
-    o.SetNumericValue("tol", std::max(options.objective_tolerance, 1e-10));
-    o.SetNumericValue("constr_viol_tol", options.equality_tolerance);
-    // Keep the bounds exact: Ipopt relaxes them by 1e-8 by default, and
-    // projecting back afterwards would break the equalities at that level.
-    o.SetNumericValue("bound_relax_factor", 0.0);
-    o.SetIntegerValue("max_iter", options.max_iterations);
-    // MUMPS over-allocates 1000 % by default; the systems here are tiny.
-    o.SetIntegerValue("mumps_mem_percent", 100);
-    o.SetStringValue("hessian_approximation", "exact");
-    if (app->Initialize("") != Ipopt::Solve_Succeeded) {
-      out.message = "Ipopt initialisation failed";
-      return out;
-    }
-    Ipopt::SmartPtr<DesignTnlp> nlp = new DesignTnlp(problem, x0);
-    const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-    out.status = map_status(s);
-    out.message = status_name(s);
-    if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); Ipopt::IsValid(stats))
-      out.iterations = stats->IterationCount();
-    out.evaluations = nlp->evaluations();
-    if (nlp->x().size() == problem.variable_count) out.x = nlp->x();
+    limbmatch::solve(*nlp, *settings, *out);
   } catch (const std::exception& e) {
-    out.status = RefineStatus::failed;
-    out.message = std::string("Ipopt: ") + e.what();
+    out->status = LIMBMATCH_NLP_FAILED;
+    limbmatch::set_message(*out, std::string("Ipopt: ") + e.what());
   } catch (...) {
     // Ipopt::IpoptException does not derive from std::exception.
-    out.status = RefineStatus::failed;
-    out.message = "Ipopt raised an exception";
+    out->status = LIMBMATCH_NLP_FAILED;
+    limbmatch::set_message(*out, "Ipopt raised an exception");
   }
-  return out;
+  return 1;
 }
-
-}  // namespace limbmatch

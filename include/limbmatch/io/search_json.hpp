@@ -23,6 +23,8 @@ struct SearchJob {
   std::vector<Objective> objectives;  // default: min_mass, max_mass, min_ratio, max_ratio
   RefineOptions refine;
   bool refine_enabled = true;         // default: on
+  std::vector<std::string> notes;     // what was decided for the user (a default solver that
+                                      // cannot run here left out), for the results
 };
 
 // Reads a whole design-job document. `verify` and `output` are accepted

@@ -25,6 +25,19 @@ enum class Solver {
 
 std::string to_string(Solver s);
 
+// Whether a solver can run here, and if not, why. NLopt's solvers always can.
+// Ipopt's backend is a separate module (limbmatch_ipopt.so, built with the
+// CMake option LIMBMATCH_WITH_IPOPT) loaded on first use: from
+// $LIMBMATCH_IPOPT_MODULE if set, else from lib/limbmatch/ beside the program,
+// the build tree or the configured install prefix. Asking about Ipopt loads
+// it; the answer is then fixed for the process.
+struct SolverAvailability {
+  bool available = false;
+  std::string detail;  // available: where the backend comes from; otherwise why it cannot run
+};
+SolverAvailability solver_availability(Solver s);
+bool solver_available(Solver s);  // solver_availability(s).available
+
 struct RefineOptions {
   std::vector<Solver> solvers{Solver::nlopt_slsqp, Solver::ipopt};
   std::size_t starts = 4;               // best grid designs used as starts, per objective, >= 1
@@ -67,8 +80,9 @@ struct RefineReport {
 
 // Refines one start with one solver. Never throws for numerical trouble: a
 // start of the wrong size or outside the bounds (beyond kTieTolerance), link
-// lengths that cannot match the target, and every backend failure come back
-// as a status with a message.
+// lengths that cannot match the target, an unavailable solver (`failed`, with
+// solver_availability's reason) and every backend failure come back as a
+// status with a message.
 RefineReport refine(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                     const Objective& objective, const DesignVector& start, Solver solver,
                     const RefineOptions& options);
