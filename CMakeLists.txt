@@ -1,16 +1,26 @@
+# PROJECT_IS_TOP_LEVEL needs 3.21; Debian 12 ships 3.25.
 cmake_minimum_required(VERSION 3.22)
 project(limbmatch VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# Built as a part of another project (add_subdirectory, FetchContent),
+# limbmatch leaves the build type, the warnings, the tests, the benchmarks and
+# the install rules to that project unless asked.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
 endif()
 
-option(LIMBMATCH_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(LIMBMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(LIMBMATCH_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(LIMBMATCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(LIMBMATCH_ENABLE_WARNINGS "Compile limbmatch's code with -Wall -Wextra -Wpedantic"
+       ${PROJECT_IS_TOP_LEVEL})
+option(LIMBMATCH_INSTALL "Install the library, headers, program and CMake package"
+       ${PROJECT_IS_TOP_LEVEL})
 option(LIMBMATCH_WITH_IPOPT
        "Build the Ipopt refinement backend (a module loaded on first use; needs pkg-config ipopt)" ON)
 
@@ -40,15 +50,23 @@ message(STATUS "limbmatch: Ipopt backend ${LIMBMATCH_HAVE_IPOPT}")
 # Where the module goes, in the build tree and below the install prefix.
 set(LIMBMATCH_IPOPT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/limbmatch)
 
-
 # Warnings for project code only (dependencies are included as SYSTEM).
-set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)
+set(LIMBMATCH_WARNINGS "")
+if(LIMBMATCH_ENABLE_WARNINGS)
+  set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)
+endif()
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/include/limbmatch/core/version.hpp)
 include(cmake/layers.cmake)
 add_subdirectory(src)
-include(cmake/reproduction.cmake)
+if(LIMBMATCH_INSTALL)
+  include(cmake/install.cmake)
+endif()
 
+# The count helper of docs/reproduction/ (its test needs it too).
+if(PROJECT_IS_TOP_LEVEL OR LIMBMATCH_BUILD_TESTS)
+  include(cmake/reproduction.cmake)
+endif()
 if(LIMBMATCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -6,6 +6,12 @@
 #
 #   limbmatch_layer(NAME SOURCES ... [LAYERS lower ...]
 #                   [PUBLIC deps ...] [PRIVATE deps ...])
+#
+# A static library carries its PRIVATE link dependencies to whoever links it
+# (as $<LINK_ONLY:...>), so the installed package asks its users to find them
+# (cmake/limbmatchConfig.cmake.in): wrap a header-only one that nobody links
+# as $<BUILD_INTERFACE:...>. Each layer is installed and exported as
+# limbmatch::layer_NAME, an implementation detail of limbmatch::limbmatch.
 
 set(LIMBMATCH_LAYERS "")
 set(LIMBMATCH_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
@@ -32,10 +38,12 @@ function(limbmatch_layer name)
     ${CMAKE_CURRENT_BINARY_DIR}/layers/${name}/include ${LIMBMATCH_GENERATED_INCLUDE})
   target_compile_features(limbmatch_${name} PUBLIC cxx_std_20)
   target_compile_options(limbmatch_${name} PRIVATE ${LIMBMATCH_WARNINGS})
-  set_target_properties(limbmatch_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(limbmatch_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                                     EXPORT_NAME layer_${name})
   foreach(dep IN LISTS L_LAYERS)
     target_link_libraries(limbmatch_${name} PUBLIC limbmatch_${dep})
   endforeach()
   target_link_libraries(limbmatch_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
   set(LIMBMATCH_LAYERS ${LIMBMATCH_LAYERS} ${name} PARENT_SCOPE)
+  set_property(GLOBAL APPEND PROPERTY LIMBMATCH_LAYER_TARGETS limbmatch_${name})
 endfunction()

@@ -17,7 +17,7 @@ limbmatch_layer(dynamics
 limbmatch_layer(sim
   SOURCES sim/scenario.cpp sim/simulate.cpp
   LAYERS dynamics
-  PRIVATE Boost::headers)
+  PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 
 limbmatch_layer(search
   SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
@@ -43,13 +43,16 @@ limbmatch_layer(app
   LAYERS io
   PRIVATE TBB::tbb)
 
-# The one library target users link: every layer, and the public headers.
+# The one library target users link (limbmatch::limbmatch, also when
+# installed): every layer, and the public headers.
 add_library(limbmatch_library INTERFACE)
 add_library(limbmatch::limbmatch ALIAS limbmatch_library)
+set_target_properties(limbmatch_library PROPERTIES EXPORT_NAME limbmatch)
 target_link_libraries(limbmatch_library INTERFACE limbmatch_app)
 target_include_directories(limbmatch_library INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>)
+  $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_executable(limbmatch
   cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp)

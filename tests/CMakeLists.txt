@@ -24,6 +24,9 @@ include(${CMAKE_CURRENT_LIST_DIR}/simulation.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/search.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/jobs.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/reproduction.cmake)
+if(LIMBMATCH_INSTALL)
+  include(${CMAKE_CURRENT_LIST_DIR}/package.cmake)
+endif()
 
 # The layers' include paths: a layer sees the layers below it and no other.
 foreach(probe right_way wrong_way)
