@@ -17,14 +17,15 @@ limbmatch_layer(dynamics
 limbmatch_layer(sim
   SOURCES sim/scenario.cpp sim/simulate.cpp sim/impact.cpp sim/stop_rules.cpp
   LAYERS dynamics
-  PRIVATE Boost::headers)
+  PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 
 limbmatch_layer(search
   SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
-          search/refine_ipopt.cpp
+          search/ipopt_module.cpp
   LAYERS model
-  PRIVATE TBB::tbb NLopt::nlopt PkgConfig::IPOPT)
+  PRIVATE TBB::tbb NLopt::nlopt ${CMAKE_DL_LIBS})
+include(${PROJECT_SOURCE_DIR}/cmake/ipopt_module.cmake)
 
 limbmatch_layer(verify
   SOURCES verify/verify.cpp
@@ -42,15 +43,20 @@ limbmatch_layer(app
   LAYERS io
   PRIVATE TBB::tbb)
 
-# The one library target users link: every layer, and the public headers.
+# The one library target users link (limbmatch::limbmatch, also when
+# installed): every layer, and the public headers.
 add_library(limbmatch_library INTERFACE)
 add_library(limbmatch::limbmatch ALIAS limbmatch_library)
+set_target_properties(limbmatch_library PROPERTIES EXPORT_NAME limbmatch)
 target_link_libraries(limbmatch_library INTERFACE limbmatch_app)
 target_include_directories(limbmatch_library INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>)
+  $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_executable(limbmatch
   cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)
+# build/limbmatch, as the scripts and the documents call it.
+set_target_properties(limbmatch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
