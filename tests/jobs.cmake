@@ -3,3 +3,5 @@ limbmatch_test(anthropometry_test)
 limbmatch_test(job_schema_test)
 limbmatch_test(verify_test)
 limbmatch_test(run_cli_test)
+# The streaming JSON writer.
+limbmatch_test(json_writer_test)

@@ -10,40 +10,11 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "limbmatch/io/json_writer.hpp"
 #include "limbmatch/search/refine.hpp"
 #include "limbmatch/io/search_json.hpp"
 
 namespace limbmatch::cli {
-
-namespace {
-
-// Writes `doc` (the summary dumped with indent 2, its "pareto" empty) with
-// the Pareto designs in place, each dumped on its own and indented to its
-// depth: the same text as dumping the whole document, without building it.
-void write_with_pareto(std::ostream& os, const std::string& doc, const SearchJob& job,
-                       const std::vector<KeptDesign>& pareto) {
-  const std::string empty = "\n  \"pareto\": []";
-  const std::size_t at = doc.find(empty);
-  if (pareto.empty() || at == std::string::npos) {
-    os << doc;
-    return;
-  }
-  os.write(doc.data(), static_cast<std::streamsize>(at));
-  os << "\n  \"pareto\": [";
-  for (std::size_t i = 0; i < pareto.size(); ++i) {
-    std::string d = design_json(job.space, job.target, job.match, pareto[i]).dump(2);
-    os << (i == 0 ? "\n    " : ",\n    ");
-    // Strings carry no raw newline (JSON escapes it): every newline is layout.
-    for (char c : d) {
-      os.put(c);
-      if (c == '\n') os << "    ";
-    }
-  }
-  os << "\n  ]";
-  os << doc.substr(at + empty.size());
-}
-
-}  // namespace
 
 void add_search(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("search", "Search a design job's design space; print the summary "
@@ -108,7 +79,21 @@ void add_search(CLI::App& app, Action& action) {
           out["refine"].push_back(o);
         }
       }
-      write_with_pareto(std::cout, out.dump(2), job, s.pareto);
+      // The summary's members in dump()'s order, the Pareto set streamed.
+      JsonWriter w(std::cout, 2);
+      w.begin_object();
+      for (const auto& [key, value] : out.items()) {
+        w.key(key);
+        if (key != "pareto") {
+          w.value(value);
+          continue;
+        }
+        w.begin_array();
+        for (const KeptDesign& d : s.pareto)
+          w.value(design_json(job.space, job.target, job.match, d));
+        w.end_array();
+      }
+      w.end_object();
       std::cout << '\n';
       return 0;
     };

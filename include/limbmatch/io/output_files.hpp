@@ -4,6 +4,8 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
+#include <ostream>
 #include <string>
 
 namespace limbmatch {
@@ -12,6 +14,12 @@ namespace limbmatch {
 // and an atomic rename. Throws std::runtime_error naming the file on failure
 // (the temporary is removed).
 void write_file_atomically(const std::string& path, const std::string& content);
+
+// The same, the content streamed by `write` (which may throw: the temporary
+// is removed and the exception propagates), so a large document is never
+// held whole in memory.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
 
 // Installs SIGINT/SIGTERM handlers that only set a flag (first signal), so
 // long phases can stop cleanly. A second signal terminates at once.
