@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "limbmatch/io/output_files.hpp"
+#include "limbmatch/io/simulation_json.hpp"
 #include "limbmatch/core/version.hpp"
 
 namespace limbmatch {
@@ -114,23 +115,6 @@ std::string designs_csv(const Job& job, const RunReport& report) {
       out << ",,,";
     }
     out << '\n';
-  }
-  return out.str();
-}
-
-std::string samples_csv(const std::vector<Sample>& samples) {
-  std::ostringstream out;
-  out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,energy,"
-         "hip_force_x,hip_force_y,knee_force_x,knee_force_y,hip_force_radial,"
-         "hip_force_tangential,knee_force_radial,knee_force_tangential,foot_x,foot_y,locked\n";
-  for (const Sample& s : samples) {
-    for (double x : {s.t, s.state.theta1, s.state.knee(), s.state.phi, s.state.theta1_rate,
-                     s.state.knee_rate(), s.state.phi_rate, s.theta1_acc, s.knee_acc(), s.phi_acc,
-                     s.energy, s.forces.hip.x(), s.forces.hip.y(), s.forces.knee.x(),
-                     s.forces.knee.y(), s.forces.hip_link.x(), s.forces.hip_link.y(),
-                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()})
-      out << csv_number(x) << ',';
-    out << (s.locked ? 1 : 0) << '\n';
   }
   return out.str();
 }

@@ -19,10 +19,6 @@ Json verification_json(const Verification& v, MatchLevel level);
 // coefficients, largest residual, verification verdict and its figures.
 std::string designs_csv(const Job& job, const RunReport& report);
 
-// Samples as CSV with a header row (t, angles, rates, accelerations, forces,
-// energy, foot, locked).
-std::string samples_csv(const std::vector<Sample>& samples);
-
 // Writes every results file into `dir` (created if missing); returns the
 // files written. Each file appears whole or not at all.
 std::vector<std::string> write_results(const Job& job, const RunReport& report,

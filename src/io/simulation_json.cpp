@@ -1,0 +1,146 @@
+#include "limbmatch/io/simulation_json.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "limbmatch/dynamics/dynamics.hpp"
+#include "limbmatch/io/json_writer.hpp"
+#include "limbmatch/io/limb_json.hpp"
+#include "limbmatch/io/output_files.hpp"
+#include "limbmatch/io/scenario_json.hpp"
+
+namespace limbmatch {
+
+namespace {
+
+Json pair_json(const Vec2& v) { return Json::array({v.x(), v.y()}); }
+
+Json state_json(const SwingState& s, bool locked) {
+  return {{"hip", s.theta1},          {"knee", s.knee()},          {"shank", s.phi},
+          {"hip_rate", s.theta1_rate}, {"knee_rate", s.knee_rate()}, {"shank_rate", s.phi_rate},
+          {"locked", locked}};
+}
+
+}  // namespace
+
+SimulationFile parse_simulation(const Json& doc, Diagnostics& diag) {
+  SimulationFile file;
+  ObjectReader r(doc, "", diag);
+  file.description = r.string("description", "");
+  if (const Json* l = r.member("limb", true)) file.limb = parse_limb(*l, "limb", diag);
+  if (const Json* s = r.member("scenario", true))
+    file.scenario = parse_scenario(*s, "scenario", diag);
+  r.finish();
+  if (!diag.empty()) return file;
+  // The foot must start clear of every surface.
+  const Scenario& sc = file.scenario;
+  const SwingModel geometry = swing_model(file.limb, sc.gravity);
+  const SwingState s0 = initial_state(sc.initial);
+  const Vec2 foot = foot_position(geometry, {s0.theta1, s0.phi});
+  for (std::size_t i = 0; i < sc.surfaces.size(); ++i) {
+    const double gap = surface_gap(sc.surfaces[i], foot);
+    if (gap < 0.0)
+      diag.add(index_path("scenario.surfaces", i),
+               "the foot starts inside this surface, at (" + format_number(foot.x()) + ", " +
+                   format_number(foot.y()) + ") m, " + format_number(-gap) + " m deep");
+  }
+  return file;
+}
+
+SimulationFile load_simulation_file(const std::string& filename) {
+  const Json doc = load_json_file(filename);
+  Diagnostics diag;
+  SimulationFile file = parse_simulation(doc, diag);
+  diag.throw_if_any(filename);
+  return file;
+}
+
+Json sample_json(const Sample& s) {
+  return {{"t", s.t},
+          {"hip", s.state.theta1},
+          {"knee", s.state.knee()},
+          {"shank", s.state.phi},
+          {"hip_rate", s.state.theta1_rate},
+          {"knee_rate", s.state.knee_rate()},
+          {"shank_rate", s.state.phi_rate},
+          {"hip_acc", s.theta1_acc},
+          {"knee_acc", s.knee_acc()},
+          {"shank_acc", s.phi_acc},
+          {"energy", s.energy},
+          {"hip_force", pair_json(s.forces.hip)},
+          {"knee_force", pair_json(s.forces.knee)},
+          {"hip_force_link", pair_json(s.forces.hip_link)},
+          {"knee_force_link", pair_json(s.forces.knee_link)},
+          {"foot", pair_json(s.foot)},
+          {"locked", s.locked}};
+}
+
+Json event_json(const Event& e) {
+  Json j = {{"kind", to_string(e.kind)},
+            {"t", e.t},
+            {"before", state_json(e.before, e.locked_before)},
+            {"after", state_json(e.after, e.locked_after)},
+            {"energy_before", e.energy_before},
+            {"energy_after", e.energy_after},
+            {"energy_lost", e.energy_lost()}};
+  if (e.surface >= 0) j["surface"] = e.surface;
+  return j;
+}
+
+void write_simulation_json(std::ostream& os, const SimResult& result, const Scenario& sc,
+                           DynamicsPath path, int indent) {
+  Json head;
+  head["status"] = to_string(result.status);
+  head["message"] = result.message;
+  head["path"] = to_string(path);
+  head["end_time"] = result.end_time;
+  head["steps"] = result.steps;
+  head["rhs_evaluations"] = result.rhs_evaluations;
+  head["scenario"] = scenario_to_json(sc);
+  head["samples"] = Json::array();  // placeholders: their keys' places in the order
+  head["events"] = Json::array();
+  JsonWriter w(os, indent);
+  w.begin_object();
+  for (const auto& [k, v] : head.items()) {
+    w.key(k);
+    if (k == "samples") {
+      w.begin_array();
+      for (const Sample& s : result.samples) w.value(sample_json(s));
+      w.end_array();
+    } else if (k == "events") {
+      w.begin_array();
+      for (const Event& e : result.events) w.value(event_json(e));
+      w.end_array();
+    } else {
+      w.value(v);
+    }
+  }
+  w.end_object();
+}
+
+std::string samples_csv(const std::vector<Sample>& samples) {
+  std::ostringstream out;
+  out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,energy,"
+         "hip_force_x,hip_force_y,knee_force_x,knee_force_y,hip_force_radial,"
+         "hip_force_tangential,knee_force_radial,knee_force_tangential,foot_x,foot_y,locked\n";
+  for (const Sample& s : samples) {
+    for (double x : {s.t, s.state.theta1, s.state.knee(), s.state.phi, s.state.theta1_rate,
+                     s.state.knee_rate(), s.state.phi_rate, s.theta1_acc, s.knee_acc(), s.phi_acc,
+                     s.energy, s.forces.hip.x(), s.forces.hip.y(), s.forces.knee.x(),
+                     s.forces.knee.y(), s.forces.hip_link.x(), s.forces.hip_link.y(),
+                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()})
+      out << format_number(x) << ',';
+    out << (s.locked ? 1 : 0) << '\n';
+  }
+  return out.str();
+}
+
+void write_samples_csv(const std::string& filename, const std::vector<Sample>& samples) {
+  try {
+    write_file_atomically(filename, samples_csv(samples));
+  } catch (const std::runtime_error&) {
+    throw InputError(filename, {{"", "cannot write the file"}});
+  }
+}
+
+}  // namespace limbmatch
