@@ -3,7 +3,8 @@
 # names (and theirs).
 
 limbmatch_layer(core
-  SOURCES core/format.cpp)
+  SOURCES core/format.cpp core/threads.cpp
+  PRIVATE TBB::tbb)
 
 limbmatch_layer(model
   SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp
@@ -51,6 +52,6 @@ target_include_directories(limbmatch_library INTERFACE
   $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>)
 
 add_executable(limbmatch
-  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp)
+  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)

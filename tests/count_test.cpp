@@ -94,12 +94,20 @@ TEST(Count, EqualsSearchForEveryLevelAndMethod) {
   SearchJob positions = load_search_job("problems/sys_h_kinematic.json");
   positions.options.solve = SolveFor::positions;
   positions.options.mass_step = 0.1;
-  for (const SearchJob* job : {&kin, &full, &similar, &grid, &positions}) {
+  for (SearchJob* job : {&kin, &full, &similar, &grid, &positions}) {
     const CountResult c = count_solutions(job->space, job->target, job->match, job->options);
     const SearchSummary s = search(job->space, job->target, job->match, job->options, {});
     EXPECT_GT(c.solutions, 0u);
     EXPECT_EQ(c.solutions, s.solutions);
     EXPECT_EQ(c.degenerate, s.degenerate);
+    EXPECT_FALSE(c.cancelled);
+    // The count runs on the threads asked for, with the same result.
+    for (int threads : {1, 2}) {
+      job->options.threads = threads;
+      const CountResult t = count_solutions(job->space, job->target, job->match, job->options);
+      EXPECT_EQ(t.solutions, c.solutions) << threads << " threads";
+      EXPECT_EQ(t.degenerate, c.degenerate) << threads << " threads";
+    }
   }
   EXPECT_TRUE(count_solutions(kin.space, kin.target, kin.match, kin.options).by_intervals);
 }

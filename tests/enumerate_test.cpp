@@ -370,21 +370,5 @@ TEST(Search, LightestSimilarDesignSwingsLikeTheReference) {
   EXPECT_LT(worst, 1e-8);  // the specification's bound on angles [rad]
 }
 
-// A progress callback that throws cancels the search, even in the middle of a
-// grid far too large to finish (its exception, not another, comes out).
-TEST(Search, ThrowingProgressCallbackCancels) {
-  SearchJob job = load_search_job("problems/sys_h_kinematic.json");
-  job.options.method = SearchMethod::grid;
-  job.options.position_step = 0.0005;
-  job.options.mass_step = 0.001;
-  job.options.threads = 2;
-  struct Stop {};
-  int calls = 0;
-  ProgressCallback cb = [&](double) {
-    if (++calls == 3) throw Stop{};
-  };
-  EXPECT_THROW(search(job.space, job.target, job.match, job.options, {}, &cb), Stop);
-}
-
 }  // namespace
 }  // namespace limbmatch

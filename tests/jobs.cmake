@@ -5,3 +5,5 @@ limbmatch_test(verify_test)
 limbmatch_test(run_cli_test)
 # The streaming JSON writer.
 limbmatch_test(json_writer_test)
+# The cancellation token through every layer, with its latency figures.
+limbmatch_test(cancellation_test)

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <thread>
 
-#include "limbmatch/io/output_files.hpp"
+#include "limbmatch/core/threads.hpp"
 
 namespace limbmatch {
 
@@ -50,26 +49,19 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   RunReport report;
   const SearchJob& s = job.search;
   const int threads = options.threads > 0 ? options.threads : s.options.threads;
-  report.threads = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  report.threads = resolve_threads(threads).used;
+  const Cancellation* cancel = options.cancel;
 
   // Search.
   auto t0 = Clock::now();
   SearchOptions search_options = s.options;
   search_options.threads = threads;
-  // The progress callback is also where an interrupt stops the search: the
-  // exception cancels the parallel enumeration and surfaces here.
-  struct Interrupted {};
-  ProgressCallback progress = [&](double f) {
-    if (interrupted()) throw Interrupted{};
-    if (options.progress) options.progress("search", f);
-  };
-  try {
-    report.summary = search(s.space, s.target, s.match, search_options, s.objectives, &progress);
-  } catch (const Interrupted&) {
-    report.interrupted = true;
-  }
+  ProgressCallback progress;
+  if (options.progress) progress = [&](double f) { options.progress("search", f); };
+  report.summary =
+      search(s.space, s.target, s.match, search_options, s.objectives, &progress, cancel);
   report.phases.push_back({"search", seconds_since(t0)});
-  if (report.interrupted || interrupted()) {
+  if (report.summary.cancelled) {
     report.interrupted = true;
     return report;
   }
@@ -92,11 +84,11 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       starts.push_back(refine_starts(s, report.summary, o));
       total += starts.back().size() * s.refine.solvers.size();
     }
-    for (std::size_t o = 0; o < s.objectives.size() && !interrupted(); ++o) {
-      for (std::size_t k = 0; k < starts[o].size() && !interrupted(); ++k) {
+    for (std::size_t o = 0; o < s.objectives.size() && !cancelled(cancel); ++o) {
+      for (std::size_t k = 0; k < starts[o].size() && !cancelled(cancel); ++k) {
         for (Solver solver : s.refine.solvers) {
           RefineReport r = refine(s.space, s.target, s.match, s.objectives[o], starts[o][k], solver,
-                                  s.refine);
+                                  s.refine, cancel);
           const std::string label = "refined:" + s.objectives[o].name() + ":" +
                                     to_string(solver) + ":" + std::to_string(k);
           // Only a converged solve is a design; the others are reported as
@@ -111,7 +103,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       }
     }
     report.phases.push_back({"refine", seconds_since(t0)});
-    if (interrupted()) {
+    if (cancelled(cancel)) {
       report.interrupted = true;
       return report;
     }
@@ -123,15 +115,14 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     t0 = Clock::now();
     VerifyOptions vo = job.verify;
     vo.threads = threads;
-    vo.cancelled = [] { return interrupted(); };
     if (options.progress) vo.progress = [&](double f) { options.progress("verify", f); };
-    report.reference_runs = simulate_reference(s.reference, vo);
+    report.reference_runs = simulate_reference(s.reference, vo, cancel);
     std::vector<Limb> limbs;
     for (const auto& d : report.designs) limbs.push_back(realize(s.space, d.design.x));
-    const auto verdicts = verify_designs(limbs, report.reference_runs, s.match.level, vo);
+    const auto verdicts = verify_designs(limbs, report.reference_runs, s.match.level, vo, cancel);
     for (std::size_t i = 0; i < verdicts.size(); ++i) report.designs[i].verification = verdicts[i];
     report.phases.push_back({"verify", seconds_since(t0)});
-    if (interrupted()) {
+    if (cancelled(cancel)) {
       report.interrupted = true;
       return report;
     }

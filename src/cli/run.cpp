@@ -8,8 +8,8 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "limbmatch/io/job.hpp"
-#include "limbmatch/io/output_files.hpp"
 #include "limbmatch/app/results.hpp"
 #include "limbmatch/app/run.hpp"
 
@@ -63,10 +63,12 @@ void add_run(CLI::App& app, Action& action) {
       check_grid_size(job, args->force);
       const double validate_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      install_interrupt_handlers();
+      Cancellation cancel;
+      const InterruptScope interrupts(cancel);  // Ctrl-C requests the token
       const bool show = !args->quiet && ::isatty(STDERR_FILENO);
       RunOptions options;
       options.threads = args->threads;
+      options.cancel = &cancel;
       if (show)
         options.progress = [](const std::string& phase, double f) {
           std::fprintf(stderr, "\r%-8s %5.1f%%", phase.c_str(), 100.0 * f);

@@ -1,6 +1,5 @@
 #include "limbmatch/io/output_files.hpp"
 
-#include <csignal>
 #include <cstdio>
 #include <fcntl.h>
 #include <fstream>
@@ -10,16 +9,6 @@
 namespace limbmatch {
 
 namespace {
-
-std::atomic<int> g_signal{0};
-
-extern "C" void on_signal(int sig) {
-  if (g_signal.exchange(sig) != 0) {
-    // A second signal: the user insists. Restore the default and re-raise.
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-  }
-}
 
 std::string temporary_for(const std::string& path) {
   return path + ".tmp." + std::to_string(::getpid());
@@ -88,14 +77,5 @@ void write_file_atomically(const std::string& path,
   }
   commit(tmp, path);
 }
-
-void install_interrupt_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-}
-
-bool interrupted() { return g_signal.load(std::memory_order_relaxed) != 0; }
-
-int interrupt_signal() { return g_signal.load(); }
 
 }  // namespace limbmatch

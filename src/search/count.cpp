@@ -5,6 +5,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
+
+#include "limbmatch/core/threads.hpp"
 
 #include "enumerate.hpp"
 
@@ -22,8 +25,9 @@ std::uint64_t count_interval_hits(const std::vector<Range>& intervals,
   return n;
 }
 
-CountResult count_solutions(const EnumerationPlan& plan) {
+CountResult count_solutions(const EnumerationPlan& plan, const Cancellation* cancel) {
   CountResult out;
+  out.cancelled = plan.cancelled;
   out.thigh_rows = plan.thigh_rows;
   out.shank_rows = plan.shank_rows;
   out.degenerate = plan.degenerate;
@@ -46,19 +50,31 @@ CountResult count_solutions(const EnumerationPlan& plan) {
     out.solutions = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, plan.shank.size()), std::uint64_t{0},
         [&](const tbb::blocked_range<std::size_t>& r, std::uint64_t n) {
-          return n + visit_solutions(plan, r.begin(), r.end(), none);
+          return n + visit_solutions(plan, r.begin(), r.end(), none, cancel);
         },
         [](std::uint64_t a, std::uint64_t b) { return a + b; });
+    out.cancelled = out.cancelled || cancelled(cancel);
   }
   return out;
 }
 
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
-                            const MatchSpec& match, const SearchOptions& options) {
+                            const MatchSpec& match, const SearchOptions& options,
+                            const Cancellation* cancel) {
   // The exact-interval rules need no rows: the plan counts them as it builds
   // them. The pair rules visit the rows.
   const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;
-  return count_solutions(plan_enumeration(space, target, match, options, !lean));
+  tbb::task_arena arena(resolve_threads(options.threads).used);
+  return arena.execute([&] {
+    const EnumerationPlan plan =
+        plan_enumeration(space, target, match, options, !lean, nullptr, cancel);
+    if (plan.cancelled) {
+      CountResult partial;
+      partial.cancelled = true;
+      return partial;
+    }
+    return count_solutions(plan, cancel);
+  });
 }
 
 }  // namespace limbmatch

@@ -26,43 +26,38 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Progress of the planning phase, reported per finished outer grid value and,
-// inside long inner loops, every 2^16 tuples. The callback may throw to
-// cancel (the exception cancels the parallel loops and leaves
-// plan_enumeration).
-struct Cancelled {};  // thrown by every worker once cancelled
-
-
+// Progress and cancellation of the planning phase. Progress goes to the sink
+// per finished outer grid value and, inside long inner loops, every 2^16
+// tuples; the token is polled every 2^8 tuples (a few microseconds of work),
+// and a worker that sees it returns: the outer values not yet started return
+// at their first check, so the parallel loops end within that much work.
 struct Poller {
   const ProgressCallback* callback = nullptr;
+  const Cancellation* cancel = nullptr;
   std::size_t total = 1;  // outer grid values of both links
   std::atomic<std::size_t> done{0};
-  std::atomic<bool> cancelled{false};
   std::mutex mutex;
+  std::atomic<bool> cut{false};  // some worker stopped early: the plan is partial
 
-  void poll() {
+  bool stopped() {
+    if (!cancelled(cancel)) return false;
+    cut = true;
+    return true;
+  }
+  void report() {
     if (!callback || !*callback) return;
     std::lock_guard<std::mutex> lock(mutex);
-    if (cancelled) throw Cancelled{};
-    try {
-      (*callback)(std::min(1.0, static_cast<double>(done.load()) / static_cast<double>(total)));
-    } catch (...) {
-      error = std::current_exception();
-      cancelled = true;  // the other workers stop at their next tick
-      throw Cancelled{};
-    }
+    (*callback)(std::min(1.0, static_cast<double>(done.load()) / static_cast<double>(total)));
   }
   void finished_one() {
     ++done;
-    poll();
+    report();
   }
-  // Called once per tuple: polls every 2^16, and stops a worker within 2^10
-  // tuples once another one has been cancelled (TBB only stops new tasks).
-  void tick(std::uint64_t k) {
-    if ((k & 0x3ff) == 0x3ff && cancelled) throw Cancelled{};
-    if ((k & 0xffff) == 0xffff) poll();
+  // Called once per tuple; true when the worker should stop.
+  bool tick(std::uint64_t k) {
+    if ((k & 0xffff) == 0xffff) report();
+    return (k & 0xff) == 0xff && stopped();
   }
-  std::exception_ptr error;  // what the callback threw
 };
 
 
@@ -165,6 +160,7 @@ void for_each_tuple(const std::vector<std::size_t>& vars, const std::vector<Grid
   const std::size_t outer = axes.empty() ? 1 : axes[0].count;
   const std::uint64_t inner = axes.empty() ? 1 : axes_size(axes) / std::max<std::size_t>(1, outer);
   tbb::parallel_for(std::size_t{0}, outer, [&](std::size_t i0) {
+    if (poller.stopped()) return;
     auto sink = sink_for(i0);
     LinkVars x{};
     std::vector<std::size_t> digit(axes.size(), 0);
@@ -178,7 +174,7 @@ void for_each_tuple(const std::vector<std::size_t>& vars, const std::vector<Grid
       }
       for (std::size_t a = 0; a < axes.size(); ++a) x[vars[a]] = axes[a].value(digit[a]);
       make(static_cast<std::uint64_t>(i0) * inner + k, x, sink);
-      poller.tick(k);
+      if (poller.tick(k)) return;
     }
     poller.finished_one();
   });
@@ -303,23 +299,27 @@ void grid_link(const DesignLink& link, const std::vector<GridAxis>& axes, const 
   for (std::size_t v = 2 * n; v-- > 1;) stride[v - 1] = stride[v] * axes[v].count;
   const std::size_t outer = axes[0].count;
   tbb::parallel_for(std::size_t{0}, outer, [&](std::size_t i0) {
+    if (poller.stopped()) return;
     LinkVars x{};
     x[0] = axes[0].value(i0);
-    std::uint64_t leaves = 0;
+    // Ticks count visited nodes, not leaves: a pruned subtree can be long.
+    std::uint64_t nodes = 0;
+    bool stop = false;
     std::function<void(std::size_t, std::uint64_t)> rec = [&](std::size_t v, std::uint64_t idx) {
+      stop = stop || poller.tick(nodes++);
+      if (stop) return;
       if (v == 2 * n) {
         accept(i0, idx, x);
-        poller.tick(leaves++);
         return;
       }
-      for (std::size_t i = 0; i < axes[v].count; ++i) {
+      for (std::size_t i = 0; i < axes[v].count && !stop; ++i) {
         x[v] = axes[v].value(i);
         if (v % 2 == 1 && v + 1 < 2 * n && !reachable(link, x, (v + 1) / 2, box)) continue;
         rec(v + 1, idx + i * stride[v]);
       }
     };
     rec(1, static_cast<std::uint64_t>(i0) * stride[0]);
-    poller.finished_one();
+    if (!stop) poller.finished_one();
   });
 }
 
@@ -698,7 +698,8 @@ std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
 
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
                                  const MatchSpec& match, const SearchOptions& options,
-                                 bool keep_rows, const ProgressCallback* progress) {
+                                 bool keep_rows, const ProgressCallback* progress,
+                                 const Cancellation* cancel) {
   EnumerationPlan plan;
   plan.space = space;
   plan.target = target;
@@ -713,6 +714,7 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
   if (plan.thigh_grid == 0 || plan.shank_grid == 0) return plan;
   Poller poller;
   poller.callback = progress;
+  poller.cancel = cancel;
   poller.total = std::max<std::size_t>(1, (ta.empty() ? 1 : ta[0].count) + (sa.empty() ? 1 : sa[0].count));
   if (options.method == SearchMethod::grid) {
     plan.rule = PairRule::residual;
@@ -723,18 +725,13 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
                 : match.level == MatchLevel::similar ? PairRule::lambda_interval
                                                      : PairRule::m2_interval;
   }
-  // Every worker throws Cancelled once the callback has thrown; what leaves
-  // is the callback's own exception.
-  try {
-    if (options.method == SearchMethod::grid)
-      plan_grid(plan, ta, sa, poller);
-    else if (options.solve == SolveFor::positions)
-      plan_positions(plan, tv, ta, sv, sa, poller);
-    else
-      plan_eliminate(plan, tv, ta, sv, sa, keep_rows, poller);
-  } catch (const Cancelled&) {
-    std::rethrow_exception(poller.error);
-  }
+  if (options.method == SearchMethod::grid)
+    plan_grid(plan, ta, sa, poller);
+  else if (options.solve == SolveFor::positions)
+    plan_positions(plan, tv, ta, sv, sa, poller);
+  else
+    plan_eliminate(plan, tv, ta, sv, sa, keep_rows, poller);
+  plan.cancelled = poller.cut;
   plan.rows_kept = keep_rows || options.method == SearchMethod::grid ||
                    options.solve == SolveFor::positions;
   if (plan.rows_kept) {
@@ -745,7 +742,8 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
 }
 
 std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, std::size_t end,
-                              const std::function<void(const SolutionView&)>& visit) {
+                              const std::function<void(const SolutionView&)>& visit,
+                              const Cancellation* cancel) {
   const DesignSpace& sp = plan.space;
   const std::size_t n1 = sp.thigh.free.size(), n2 = sp.shank.free.size();
   DesignVector x0(2 * (n1 + n2), 0.0), x1(2 * (n1 + n2), 0.0);
@@ -755,13 +753,17 @@ std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, st
   std::uint64_t found = 0;
   const double l1 = sp.thigh.length, l2 = sp.shank.length;
   const double tol = plan.options.tolerance;
+  std::uint64_t rows = 0;
   for (std::size_t si = begin; si < end; ++si) {
+    if (cancelled(cancel)) break;
     const LinkCandidate& s = plan.shank[si];
     for (std::size_t v = 0; v < 2 * n2; ++v) {
       x0[2 * n1 + v] = s.x0[v];
       x1[2 * n1 + v] = s.x1[v];
     }
     for (const ThighRow& t : plan.thigh) {
+      // A shank candidate meets every thigh row: poll within the row loop too.
+      if ((++rows & 0xfff) == 0 && cancelled(cancel)) return found;
       if (plan.rule == PairRule::positions) {
         const LinkMoments f1 = moments(sp.thigh.fixed);
         LinkVars x = t.link.x0;

@@ -14,6 +14,7 @@
 #include <functional>
 #include <vector>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/model/coefficients.hpp"
 #include "limbmatch/search/design_space.hpp"
 #include "limbmatch/search/count.hpp"
@@ -90,6 +91,7 @@ struct EnumerationPlan {
   std::uint64_t thigh_rows = 0;      // thigh rows (kept or not)
   std::uint64_t m2_pairs = 0;        // without rows, kinematic: the (thigh row, shank
                                      // candidate) pairs whose M2 lies in the row's interval
+  bool cancelled = false;            // planning stopped early by the token: rows are missing
 };
 
 // Builds the plan. Precondition: the space was validated for the method and
@@ -98,11 +100,14 @@ struct EnumerationPlan {
 // counted as they are built (shank_rows, thigh_rows, m2_pairs), which keeps
 // memory to the shank candidates' masses however fine the grid.
 // `progress` gets the fraction of the planning done, from any thread
-// (serialised); it may throw to cancel, the exception propagates.
+// (serialised). Once `cancel` is requested the planning stops within a few
+// microseconds of work per worker and returns a partial plan marked
+// `cancelled`. Runs in the caller's TBB arena.
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
                                  const MatchSpec& match, const SearchOptions& options,
                                  bool keep_rows = true,
-                                 const ProgressCallback* progress = nullptr);
+                                 const ProgressCallback* progress = nullptr,
+                                 const Cancellation* cancel = nullptr);
 
 // #{x in sorted_xs : r.lo <= x <= r.hi}. The search for each end starts
 // where `hint` says the previous query's end was (and leaves it there), so
@@ -124,9 +129,11 @@ struct SolutionView {
 };
 
 // Visits, in increasing thigh row order, every solution whose shank candidate
-// lies in [begin, end) of plan.shank, and returns how many there were.
+// lies in [begin, end) of plan.shank, and returns how many there were. Stops
+// early (within 4096 pairs) once `cancel` is requested.
 std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, std::size_t end,
-                              const std::function<void(const SolutionView&)>& visit);
+                              const std::function<void(const SolutionView&)>& visit,
+                              const Cancellation* cancel = nullptr);
 
 // Counting a plan (count.hpp explains how).
 // #{i : lo[i] <= x <= hi[i]} for every x, given the intervals (lo[i] <= hi[i]).
@@ -134,6 +141,6 @@ std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, st
 std::uint64_t count_interval_hits(const std::vector<Range>& intervals,
                                   const std::vector<double>& xs);
 
-CountResult count_solutions(const EnumerationPlan& plan);
+CountResult count_solutions(const EnumerationPlan& plan, const Cancellation* cancel = nullptr);
 
 }  // namespace limbmatch

@@ -24,6 +24,7 @@ std::string to_string(RefineStatus s) {
     case RefineStatus::infeasible: return "infeasible";
     case RefineStatus::max_iterations: return "max_iterations";
     case RefineStatus::failed: return "failed";
+    case RefineStatus::cancelled: return "cancelled";
   }
   return "unknown";
 }
@@ -78,7 +79,7 @@ std::string prepare_start(const DesignProblem& p, const DesignVector& start,
 
 RefineReport refine(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                     const Objective& objective, const DesignVector& start, Solver solver,
-                    const RefineOptions& options) {
+                    const RefineOptions& options, const Cancellation* cancel) {
   RefineReport r;
   r.solver = solver;
   r.start = start;
@@ -105,9 +106,14 @@ RefineReport refine(const DesignSpace& space, const Coefficients& target, const 
     return r;
   }
 
+  if (cancelled(cancel)) {
+    r.status = RefineStatus::cancelled;
+    r.message = "cancelled before the solve";
+    return r;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  SolverOutcome out = solver == Solver::ipopt ? solve_ipopt(problem, x0, options)
-                                              : solve_nlopt(problem, x0, solver, options);
+  SolverOutcome out = solver == Solver::ipopt ? solve_ipopt(problem, x0, options, cancel)
+                                              : solve_nlopt(problem, x0, solver, options, cancel);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.message = out.message;
   r.iterations = out.iterations;

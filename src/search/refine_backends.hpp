@@ -20,10 +20,12 @@ struct SolverOutcome {
   std::vector<double> x;  // all problem variables (with lambda), variable_count entries
 };
 
-// x0 must lie within the problem's bounds.
+// x0 must lie within the problem's bounds. `cancel` (may be null) stops the
+// solve from inside its callbacks: status cancelled.
 SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          Solver solver, const RefineOptions& options);
+                          Solver solver, const RefineOptions& options,
+                          const Cancellation* cancel);
 SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          const RefineOptions& options);
+                          const RefineOptions& options, const Cancellation* cancel);
 
 }  // namespace limbmatch

@@ -21,9 +21,9 @@ using Ipopt::Number;
 
 class DesignTnlp : public Ipopt::TNLP {
  public:
-  DesignTnlp(const DesignProblem& p, const std::vector<double>& x0)
+  DesignTnlp(const DesignProblem& p, const std::vector<double>& x0, const Cancellation* cancel)
       : p_(p), x0_(x0), x_(x0), c_(p.constraint_count()), jac_(p.constraint_count() * p.variable_count),
-        hess_(p.variable_count * p.variable_count) {}
+        hess_(p.variable_count * p.variable_count), cancel_(cancel) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = static_cast<Index>(p_.variable_count);
@@ -105,6 +105,13 @@ class DesignTnlp : public Ipopt::TNLP {
     return true;
   }
 
+  // Once per iteration: false stops Ipopt (User_Requested_Stop).
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !cancelled(cancel_);
+  }
+
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -117,6 +124,7 @@ class DesignTnlp : public Ipopt::TNLP {
  private:
   const DesignProblem& p_;
   std::vector<double> x0_, x_, c_, jac_, hess_;
+  const Cancellation* cancel_;
   int evaluations_ = 0;
 };
 
@@ -160,7 +168,7 @@ RefineStatus map_status(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 
 SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          const RefineOptions& options) {
+                          const RefineOptions& options, const Cancellation* cancel) {
   SolverOutcome out;
   out.x = x0;
   try {
@@ -181,9 +189,9 @@ SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double
       out.message = "Ipopt initialisation failed";
       return out;
     }
-    Ipopt::SmartPtr<DesignTnlp> nlp = new DesignTnlp(problem, x0);
+    Ipopt::SmartPtr<DesignTnlp> nlp = new DesignTnlp(problem, x0, cancel);
     const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-    out.status = map_status(s);
+    out.status = s == Ipopt::User_Requested_Stop ? RefineStatus::cancelled : map_status(s);
     out.message = status_name(s);
     if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); Ipopt::IsValid(stats))
       out.iterations = stats->IterationCount();

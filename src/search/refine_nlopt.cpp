@@ -19,11 +19,15 @@ namespace {
 struct Context {
   const DesignProblem* p = nullptr;
   int evaluations = 0;
+  nlopt_opt opt = nullptr;
+  const Cancellation* cancel = nullptr;
 };
 
 double objective_cb(unsigned n, const double* x, double* grad, void* data) {
   auto* ctx = static_cast<Context*>(data);
   ++ctx->evaluations;
+  // NLopt returns NLOPT_FORCED_STOP once this evaluation is done.
+  if (cancelled(ctx->cancel)) nlopt_force_stop(ctx->opt);
   (void)n;
   if (grad) problem_objective_gradient(*ctx->p, x, grad);
   return problem_objective(*ctx->p, x);
@@ -81,7 +85,8 @@ RefineStatus map_status(nlopt_result r) {
 }  // namespace
 
 SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          Solver solver, const RefineOptions& options) {
+                          Solver solver, const RefineOptions& options,
+                          const Cancellation* cancel) {
   SolverOutcome out;
   out.x = x0;
   const unsigned n = static_cast<unsigned>(problem.variable_count);
@@ -94,6 +99,8 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
   try {
     Context ctx;
     ctx.p = &problem;
+    ctx.opt = opt;
+    ctx.cancel = cancel;
     std::vector<InequalityRow> rows;
     for (const LinkInequality& g : problem.inequalities) {
       if (std::isfinite(g.hi)) rows.push_back({&g, g.hi / g.length, 1.0});
@@ -149,7 +156,8 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
     for (int round = 0; round < (cobyla ? 1 : 3); ++round) {
       double f = 0.0;
       const nlopt_result r = nlopt_optimize(opt, out.x.data(), &f);
-      out.status = map_status(r);
+      out.status = r == NLOPT_FORCED_STOP && cancelled(cancel) ? RefineStatus::cancelled
+                                                                : map_status(r);
       out.message = nlopt_result_to_string(r);
       if (const char* err = nlopt_get_errmsg(opt)) out.message += std::string(": ") + err;
       if (out.status != RefineStatus::converged || ctx.evaluations >= budget) break;

@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "limbmatch/core/threads.hpp"
 #include "limbmatch/search/count.hpp"
 #include "enumerate.hpp"
 
@@ -236,13 +237,13 @@ void keep(const Context& ctx, const SolutionView& v, Keeper& k, DesignVector& x)
 
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
-                     ProgressCallback* progress) {
+                     ProgressCallback* progress, const Cancellation* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
   SearchSummary out;
   out.level = match.level;
   out.method = options.method;
   out.points = grid_points(space, match, options);
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(resolve_threads(options.threads).used);
   out.threads = arena.max_concurrency();
   arena.execute([&] {
     // Progress: planning is the first half, the pairs the second.
@@ -250,8 +251,12 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
       if (progress && *progress) (*progress)(0.5 * f);
     };
     const EnumerationPlan plan =
-        plan_enumeration(space, target, match, options, true, &plan_progress);
+        plan_enumeration(space, target, match, options, true, &plan_progress, cancel);
     out.degenerate = plan.degenerate;
+    if (plan.cancelled) {
+      out.cancelled = true;
+      return;
+    }
     const Context ctx{plan, objectives, options.sample};
     Keeper init;
     init.best.resize(objectives.size());
@@ -267,8 +272,10 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         Keeper& k = keepers.local();
                         DesignVector x(space.variable_count());
+                        if (cancelled(cancel)) return;
                         visit_solutions(plan, r.begin(), r.end(),
-                                        [&](const SolutionView& v) { keep(ctx, v, k, x); });
+                                        [&](const SolutionView& v) { keep(ctx, v, k, x); },
+                                        cancel);
                         const std::size_t now = done += r.size();
                         if (progress && *progress) {
                           std::lock_guard<std::mutex> lock(progress_mutex);
@@ -276,6 +283,9 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
                                                 static_cast<double>(total));
                         }
                       });
+    // Checked after the loop: a request that came after the last pair still
+    // marks the summary (conservatively) as partial.
+    out.cancelled = cancelled(cancel);
     Keeper all = init;
     for (const Keeper& k : keepers) all.merge(k, options.sample);
     out.solutions = all.solutions;

@@ -47,6 +47,7 @@ std::string_view to_string(SimStatus status) {
     case SimStatus::resting_contact: return "resting_contact";
     case SimStatus::step_failure: return "step_failure";
     case SimStatus::invalid_initial_state: return "invalid_initial_state";
+    case SimStatus::cancelled: return "cancelled";
   }
   return "?";
 }
@@ -173,8 +174,8 @@ template <class Dense>
 class Driver {
  public:
   Driver(const SwingSystem& sys, const Scenario& sc, SimBuffers& buf, SimResult& res,
-         Dense& stepper)
-      : sys_(sys), sc_(sc), buf_(buf), res_(res), stepper_(stepper) {}
+         Dense& stepper, const Cancellation* cancel)
+      : sys_(sys), sc_(sc), buf_(buf), res_(res), stepper_(stepper), cancel_(cancel) {}
 
   void run();
 
@@ -455,6 +456,7 @@ class Driver {
   SimBuffers& buf_;
   SimResult& res_;
   Dense& stepper_;
+  const Cancellation* cancel_;
   State x_{};
   double t_ = 0.0;
   bool locked_ = false;
@@ -506,6 +508,12 @@ void Driver<Dense>::run() {
   refresh_guards();
   const double T = sc_.duration;
   while (!stopped_) {
+    // A step costs microseconds: polling every 16 keeps the stop prompt and
+    // the load out of the profile.
+    if ((res_.steps & 15) == 0 && cancelled(cancel_)) {
+      stop(SimStatus::cancelled, "cancelled at t = " + std::to_string(t_) + " s");
+      break;
+    }
     const Rhs rhs{&sys_, &sc_, locked_, &res_.rhs_evaluations};
     try {
       stepper_.do_step(rhs);
@@ -575,7 +583,8 @@ void Driver<Dense>::run() {
 
 }  // namespace
 
-void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result) {
+void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result,
+              const Cancellation* cancel) {
   result.status = SimStatus::completed;
   result.message.clear();
   result.samples.clear();
@@ -590,12 +599,12 @@ void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, S
   const double atol = sc.tolerance.absolute, rtol = sc.tolerance.relative;
   if (sc.stepper == StepperKind::dop853) {
     buf.dop853.emplace(atol, rtol, sc.max_step);
-    Driver<SimBuffers::Dop853Stepper>(system, sc, buf, result, *buf.dop853).run();
+    Driver<SimBuffers::Dop853Stepper>(system, sc, buf, result, *buf.dop853, cancel).run();
   } else if (sc.stepper == StepperKind::dopri5) {
     buf.dopri.emplace(SimBuffers::Controlled(
         SimBuffers::Controlled::error_checker_type(atol, rtol, 1.0, 0.0),
         SimBuffers::Controlled::step_adjuster_type(sc.max_step)));
-    Driver<SimBuffers::DenseDopri>(system, sc, buf, result, *buf.dopri).run();
+    Driver<SimBuffers::DenseDopri>(system, sc, buf, result, *buf.dopri, cancel).run();
   } else {
     if (!buf.bs || buf.bs_tolerance.absolute != atol || buf.bs_tolerance.relative != rtol ||
         buf.bs_max_step != sc.max_step) {
@@ -603,15 +612,16 @@ void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, S
       buf.bs_tolerance = sc.tolerance;
       buf.bs_max_step = sc.max_step;
     }
-    Driver<SimBuffers::DenseBS>(system, sc, buf, result, *buf.bs).run();
+    Driver<SimBuffers::DenseBS>(system, sc, buf, result, *buf.bs, cancel).run();
   }
 }
 
-SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path) {
+SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path,
+                   const Cancellation* cancel) {
   const SwingSystem system = swing_system(limb, sc.gravity, path);
   SimWorkspace ws;
   SimResult result;
-  simulate(system, sc, ws, result);
+  simulate(system, sc, ws, result, cancel);
   return result;
 }
 

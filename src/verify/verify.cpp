@@ -10,6 +10,8 @@
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "limbmatch/core/threads.hpp"
+
 namespace limbmatch {
 
 namespace {
@@ -33,9 +35,11 @@ std::vector<Scenario> default_verify_scenarios() {
   return {swing, wall};
 }
 
-std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options) {
+std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options,
+                                          const Cancellation* cancel) {
   std::vector<SimResult> runs;
-  for (const Scenario& sc : options.scenarios) runs.push_back(simulate(reference, sc, options.path));
+  for (const Scenario& sc : options.scenarios)
+    runs.push_back(simulate(reference, sc, options.path, cancel));
   return runs;
 }
 
@@ -103,7 +107,8 @@ Verification judge(const std::vector<ScenarioComparison>& scenarios, MatchLevel 
 
 std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
                                          const std::vector<SimResult>& reference_runs,
-                                         MatchLevel level, const VerifyOptions& options) {
+                                         MatchLevel level, const VerifyOptions& options,
+                                         const Cancellation* cancel) {
   std::vector<Verification> out(designs.size());
   struct Worker {
     SimWorkspace workspace;
@@ -112,21 +117,22 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
   tbb::enumerable_thread_specific<Worker> workers;
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
-  const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
-  tbb::task_arena arena(threads);
+  tbb::task_arena arena(resolve_threads(options.threads).used);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, designs.size(), [&](std::size_t i) {
-      if (options.cancelled && options.cancelled()) {
-        out[i].reason = "not verified: the run was interrupted";
-        return;
-      }
       Worker& w = workers.local();
       std::vector<ScenarioComparison> comparisons;
-      for (std::size_t s = 0; s < options.scenarios.size(); ++s) {
+      for (std::size_t s = 0; s < options.scenarios.size() && !cancelled(cancel); ++s) {
         const Scenario& sc = options.scenarios[s];
         const SwingSystem system = swing_system(designs[i], sc.gravity, options.path);
-        simulate(system, sc, w.workspace, w.result);
+        simulate(system, sc, w.workspace, w.result, cancel);
         comparisons.push_back(compare_runs(w.result, reference_runs[s]));
+      }
+      // A design whose simulations were cut short is not judged.
+      if (cancelled(cancel)) {
+        out[i] = Verification{};
+        out[i].reason = "not verified: cancelled";
+        return;
       }
       out[i] = judge(comparisons, level, options.thresholds);
       const std::size_t now = ++done;

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/io/job.hpp"
 #include "limbmatch/search/refine.hpp"
 #include "limbmatch/search/search.hpp"
@@ -32,8 +33,11 @@ struct PhaseTime {
 
 struct RunOptions {
   int threads = 0;  // overrides the job's search.threads when > 0
-  // Called with (phase, fraction done) while a phase runs; may be empty.
+  // A progress sink: (phase, fraction done) while a phase runs; may be empty.
   std::function<void(const std::string&, double)> progress;
+  // Requested, stops the run at the next check of any phase (within 0.1 s of
+  // work); null = never.
+  const Cancellation* cancel = nullptr;
 };
 
 struct RunReport {
@@ -43,7 +47,7 @@ struct RunReport {
   std::vector<std::pair<std::string, RefineReport>> unconverged;
   std::vector<SimResult> reference_runs;  // one per verify scenario
   std::vector<PhaseTime> phases;
-  bool interrupted = false;               // stopped by SIGINT/SIGTERM
+  bool interrupted = false;               // stopped by the cancellation token
   std::vector<std::string> finished;      // phases completed
   int threads = 0;
 };

@@ -1,9 +1,6 @@
-// Writing results safely: every file appears whole or not at all, and a run
-// interrupted by Ctrl-C (SIGINT) or SIGTERM stops at the next check and
-// leaves no half-written file behind.
+// Writing results safely: every file appears whole or not at all.
 #pragma once
 
-#include <atomic>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -20,12 +17,5 @@ void write_file_atomically(const std::string& path, const std::string& content);
 // held whole in memory.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);
-
-// Installs SIGINT/SIGTERM handlers that only set a flag (first signal), so
-// long phases can stop cleanly. A second signal terminates at once.
-void install_interrupt_handlers();
-bool interrupted();
-// The signal that set the flag (0 if none).
-int interrupt_signal();
 
 }  // namespace limbmatch

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/model/coefficients.hpp"
 #include "limbmatch/search/design_space.hpp"
 #include "limbmatch/search/search_options.hpp"
@@ -25,9 +26,13 @@ struct CountResult {
   std::uint64_t shank_rows = 0;  // shank tuples that match
   std::uint64_t degenerate = 0;  // tuples with a singular mass system (skipped)
   bool by_intervals = false;     // counted by interval ends rather than by pairs
+  bool cancelled = false;        // stopped by the token: the counts are partial
 };
 
+// On options.threads worker threads (0 = all cores, threads.hpp); stops
+// promptly once `cancel` is requested (then `cancelled` is set).
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
-                            const MatchSpec& match, const SearchOptions& options);
+                            const MatchSpec& match, const SearchOptions& options,
+                            const Cancellation* cancel = nullptr);
 
 }  // namespace limbmatch

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/search/design_problem.hpp"
 #include "limbmatch/search/design_space.hpp"
 
@@ -44,6 +45,7 @@ enum class RefineStatus {
   infeasible,      // finished, but equalities or bounds are violated beyond tolerance
   max_iterations,  // stopped by the iteration limit
   failed,          // the solver reported an error (or the start was unusable)
+  cancelled,       // stopped by the cancellation token (x is where it stopped)
 };
 
 std::string to_string(RefineStatus s);
@@ -68,9 +70,11 @@ struct RefineReport {
 // Refines one start with one solver. Never throws for numerical trouble: a
 // start of the wrong size or outside the bounds (beyond kTieTolerance), link
 // lengths that cannot match the target, and every backend failure come back
-// as a status with a message.
+// as a status with a message. `cancel` is polled in every objective
+// evaluation (NLopt) or iteration (Ipopt): a request stops the solve there,
+// status `cancelled`.
 RefineReport refine(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                     const Objective& objective, const DesignVector& start, Solver solver,
-                    const RefineOptions& options);
+                    const RefineOptions& options, const Cancellation* cancel = nullptr);
 
 }  // namespace limbmatch

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/model/coefficients.hpp"
 #include "limbmatch/search/design_space.hpp"
 #include "limbmatch/search/search_options.hpp"
@@ -46,6 +47,8 @@ struct SearchSummary {
   std::vector<KeptDesign> sample;    // up to options.sample solutions, sorted by index
   int threads = 0;                   // threads used
   double seconds = 0.0;              // wall time
+  bool cancelled = false;            // stopped by the cancellation token: everything above
+                                     // covers only part of the grid
 };
 
 // Grid points the search would cover: the product of the number of grid
@@ -53,11 +56,14 @@ struct SearchSummary {
 std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
                           const SearchOptions& options);
 
-// Enumerates the design space. The result does not depend on the thread
-// count. The space must have been validated (search_json.hpp).
+// Enumerates the design space on options.threads worker threads (0 = all
+// cores, threads.hpp). The result does not depend on the thread count. The
+// space must have been validated (search_json.hpp). `progress` (may be null)
+// hears the fraction done; once `cancel` is requested the search returns
+// within a few milliseconds of work, its summary marked `cancelled`.
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
-                     ProgressCallback* progress = nullptr);
+                     ProgressCallback* progress = nullptr, const Cancellation* cancel = nullptr);
 
 // Up to `n` distinct kept designs (best, Pareto set, sample) ranked by the
 // summary's objective `which` (ties by index): the starts of a multi-start

@@ -31,13 +31,13 @@ struct SearchOptions {
   double mass_step = 0.1;       // grid step of every mass variable [kg], > 0 (grid method)
   double tolerance = 1e-3;      // grid method: max relative coefficient residual, > 0
   std::size_t sample = 20;      // size of the deterministic sample of solutions kept
-  int threads = 0;              // worker threads, 0 = all cores
+  int threads = 0;              // worker threads, 0 = all cores (at most the cores, threads.hpp)
   double max_points = 1e11;     // a larger grid is refused (the CLI's --force overrides)
 };
 
-// Called with the fraction done, in [0, 1], from any thread (serialised),
-// often enough to cancel: an exception it throws stops the search and
-// propagates out of search().
+// A progress sink: called with the fraction done, in [0, 1], from any thread
+// (serialised). It only listens; to stop a computation, request its
+// Cancellation (core/cancellation.hpp).
 using ProgressCallback = std::function<void(double fraction)>;
 
 }  // namespace limbmatch

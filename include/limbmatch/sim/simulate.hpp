@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/dynamics/body_dynamics.hpp"
 #include "limbmatch/dynamics/dynamics.hpp"
 #include "limbmatch/model/limb.hpp"
@@ -84,6 +85,7 @@ enum class SimStatus {
   resting_contact,     // the foot stays pressed against a surface (sliding is not modelled)
   step_failure,        // the integrator failed (non-finite state or no acceptable step)
   invalid_initial_state,  // the foot starts inside a surface, or the knee hyperextended
+  cancelled,           // stopped early by a cancellation request (the samples end there)
 };
 std::string_view to_string(SimStatus status);
 
@@ -111,11 +113,15 @@ struct SimWorkspace {
 };
 
 // The prepared form: `system` must have been built with sc.gravity. `result`
-// is overwritten (its vectors keep their capacity).
-void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result);
+// is overwritten (its vectors keep their capacity). The integration polls
+// `cancel` every 16 steps and stops with SimStatus::cancelled once it is
+// requested.
+void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result,
+              const Cancellation* cancel = nullptr);
 
 // One-off convenience.
-SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path);
+SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path,
+                   const Cancellation* cancel = nullptr);
 
 // Initial absolute state of a scenario.
 SwingState initial_state(const InitialState& init);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/model/coefficients.hpp"
 #include "limbmatch/model/limb.hpp"
 #include "limbmatch/sim/scenario.hpp"
@@ -27,11 +28,8 @@ struct VerifyOptions {
   DynamicsPath path = DynamicsPath::bodies;
   VerifyThresholds thresholds;
   std::size_t max_sample = 20;      // cap on the sampled solutions verified
-  int threads = 0;                  // 0 = all cores
-  // Polled before each design; when it returns true the remaining designs
-  // are skipped (their Verification says so) and verify_designs returns.
-  std::function<bool()> cancelled;
-  // Called with the fraction of designs done, from any worker (serialised).
+  int threads = 0;                  // 0 = all cores (at most the cores, threads.hpp)
+  // A progress sink: the fraction of designs done, from any worker (serialised).
   std::function<void(double)> progress;
 };
 
@@ -64,14 +62,19 @@ struct Verification {
 };
 
 // Simulations of the reference, one per scenario (shared read-only by the
-// workers).
-std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options);
+// workers). A cancelled one has status SimStatus::cancelled.
+std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options,
+                                          const Cancellation* cancel = nullptr);
 
 // Verifies every design in parallel (TBB, one workspace per worker, results
-// stored by index: identical for any thread count).
+// stored by index: identical for any thread count). `cancel` is polled before
+// each design and inside each simulation: once it is requested the designs
+// not done are not verified (their reason says so) and the call returns
+// within a few milliseconds.
 std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
                                          const std::vector<SimResult>& reference_runs,
-                                         MatchLevel level, const VerifyOptions& options);
+                                         MatchLevel level, const VerifyOptions& options,
+                                         const Cancellation* cancel = nullptr);
 
 // The comparison of one run against the reference run, and the verdict.
 ScenarioComparison compare_runs(const SimResult& design, const SimResult& reference);
