@@ -23,7 +23,7 @@ limbmatch_layer(sim
 limbmatch_layer(search
   SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
-          search/refine_ipopt.cpp
+          search/refine_ipopt.cpp search/multistart.cpp
   LAYERS model
   PRIVATE TBB::tbb NLopt::nlopt PkgConfig::IPOPT)
 

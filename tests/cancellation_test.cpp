@@ -1,7 +1,7 @@
 // One cancellation token through every long computation: a request from
 // another thread stops the search (planning and visiting), the count, a
-// simulation, the verification and the refinement, each returning promptly
-// and saying it was cancelled.
+// simulation, the verification, the refinement and a whole run, each
+// returning promptly and saying it was cancelled.
 //
 // The design target is a return within 0.1 s of work after the request. The
 // machine the suite runs on is shared and noisy, so the assertion is a
@@ -13,14 +13,16 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "limbmatch/app/run.hpp"
 #include "limbmatch/search/count.hpp"
-#include "limbmatch/search/refine.hpp"
+#include "limbmatch/search/multistart.hpp"
 #include "limbmatch/search/search.hpp"
 #include "limbmatch/sim/simulate.hpp"
 #include "limbmatch/verify/verify.hpp"
@@ -65,17 +67,6 @@ void expect_prompt(const std::string& what, std::chrono::milliseconds delay,
               what.c_str(), median, worst, kTargetSeconds, kBoundSeconds);
   ::testing::Test::RecordProperty(what + "_median_ms", static_cast<int>(1000.0 * median + 0.5));
   EXPECT_LT(worst, kBoundSeconds) << what;
-}
-
-// The middle of every variable's range: a start inside the bounds.
-DesignVector centre(const DesignSpace& space) {
-  DesignVector x;
-  for (const DesignLink* link : {&space.thigh, &space.shank})
-    for (const FreeMass& fm : link->free) {
-      x.push_back(0.5 * (fm.mass.lo + fm.mass.hi));
-      x.push_back(0.5 * (fm.position.lo + fm.position.hi));
-    }
-  return x;
 }
 
 TEST(Cancellation, TokenBasics) {
@@ -178,7 +169,7 @@ TEST(Cancellation, VerificationStopsPromptly) {
 // A token requested before a solve: no solve runs, for every solver.
 TEST(Cancellation, RefineReportsCancelled) {
   const SearchJob job = test::load_search_job("problems/sys_h_kinematic.json");
-  const DesignVector start = centre(job.space);
+  const DesignVector start = design_space_centre(job.space);
   Cancellation token;
   token.request();
   for (Solver solver : {Solver::nlopt_slsqp, Solver::nlopt_cobyla, Solver::ipopt}) {
@@ -194,7 +185,7 @@ TEST(Cancellation, RefineReportsCancelled) {
 // callback) at least once, and a stopped solve reports `cancelled`.
 TEST(Cancellation, RefineStopsInsideTheSolver) {
   const SearchJob job = test::load_search_job("problems/sys_h_kinematic.json");
-  const DesignVector start = centre(job.space);
+  const DesignVector start = design_space_centre(job.space);
   RefineOptions options = job.refine;
   options.max_evaluations_derivative_free = 200000;
   for (Solver solver : {Solver::nlopt_slsqp, Solver::nlopt_cobyla, Solver::ipopt}) {
@@ -207,13 +198,16 @@ TEST(Cancellation, RefineStopsInsideTheSolver) {
       span = std::min(span,
                       std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0));
     }
+    // Under load the requester may lose its core for a while: attempts go on
+    // (with delays across the solve) until one lands inside, for up to 5 s.
     bool inside = false;
-    for (int attempt = 0; attempt < 200 && !inside; ++attempt) {
+    const auto deadline = Clock::now() + std::chrono::seconds(5);
+    for (int attempt = 0; !inside && Clock::now() < deadline; ++attempt) {
       // The requester spins rather than sleeps: a solve lasts a fraction of a
       // millisecond, below a sleep's granularity.
       Cancellation token;
       std::atomic<bool> ready{false}, go{false};
-      const auto after = span * (attempt % 8 + 1) / 10;
+      const auto after = span * (attempt * 7 % 20) / 10;
       std::thread requester([&] {
         ready = true;
         while (!go) {
@@ -237,6 +231,61 @@ TEST(Cancellation, RefineStopsInsideTheSolver) {
     EXPECT_TRUE(inside) << to_string(solver) << " was never stopped inside a solve ("
                         << span.count() << " us per solve)";
   }
+}
+
+// Job helpers for the run tests below.
+Job sys_h_job() {
+  Job job;
+  job.source = "sys_h_kinematic.json";
+  job.search = test::load_search_job("problems/sys_h_kinematic.json");
+  job.verify.scenarios = default_verify_scenarios();
+  return job;
+}
+
+// A run cancelled during its verification: search and refinement finished,
+// nothing written.
+TEST(Cancellation, RunStopsPromptlyAndWritesNothing) {
+  Job job = sys_h_job();
+  job.search.options.position_step = 0.01;
+  job.search.options.sample = 5000;
+  job.search.refine_enabled = false;
+  Scenario swing = default_verify_scenarios()[0];
+  swing.duration = 30.0;
+  job.verify.scenarios = {swing, swing};
+  job.verify.max_sample = 5000;
+  const std::string dir = ::testing::TempDir() + "cancelled_run_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  RunReport last;
+  expect_prompt("run (verification)", std::chrono::milliseconds(600), [&](const Cancellation& c) {
+    RunOptions options;
+    options.threads = 2;
+    options.output_dir = dir;
+    options.cancel = &c;
+    last = run_job(job, options);
+    return last.cancelled;
+  });
+  EXPECT_EQ(last.finished, (std::vector<std::string>{"search"}));
+  EXPECT_TRUE(last.files.empty());
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+// The progress sink only listens; a token requested from it (here, after the
+// first refinement solve) stops the run between solves.
+TEST(Cancellation, RunStopsBetweenRefinementSolves) {
+  Job job = sys_h_job();
+  Cancellation token;
+  RunOptions options;
+  options.threads = 2;
+  options.cancel = &token;
+  options.progress = [&](const std::string& phase, double) {
+    if (phase == "refine") token.request();
+  };
+  const RunReport r = run_job(job, options);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.finished, (std::vector<std::string>{"search"}));
+  std::size_t solves = 0;
+  for (const auto& o : r.refinements) solves += o.solves.size();
+  EXPECT_EQ(solves, 1u);
 }
 
 }  // namespace

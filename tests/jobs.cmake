@@ -7,3 +7,5 @@ limbmatch_test(run_cli_test)
 limbmatch_test(json_writer_test)
 # The cancellation token through every layer, with its latency figures.
 limbmatch_test(cancellation_test)
+# The one pipeline (run_job) and its documents.
+limbmatch_test(run_test)

@@ -9,7 +9,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -91,9 +93,9 @@ INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(shipped_jobs(
 TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
   auto strip = [](Json r) {
     r.erase("seconds");
-    r.erase("threads");
+    r.erase("threads_requested");
+    r.erase("threads_used");
     r["search"].erase("seconds");
-    r["search"].erase("threads");
     for (auto& d : r["designs"])
       if (d.contains("solver")) d["solver"].erase("seconds");
     return r;
@@ -202,6 +204,61 @@ TEST(RunCli, RefusesAHugeGridUnlessForced) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// Starts `limbmatch ARGS` (stderr to `log`), sends SIGINT after `delay` and
+// waits at most 10 s for it to exit (then kills it). Returns the wait status
+// and the seconds from the signal to the exit (negative if it was killed).
+struct Interrupted {
+  int status = 0;
+  double seconds = -1.0;
+};
+
+Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::milliseconds delay,
+                            const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return {};
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen((log + ".out").c_str(), "w", stdout);
+    std::vector<char*> argv{const_cast<char*>(LIMBMATCH_CLI)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(LIMBMATCH_CLI, argv.data());
+    std::_Exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGINT);
+  Interrupted r;
+  for (int i = 0; i < 2000; ++i) {  // up to 10 s
+    if (::waitpid(pid, &r.status, WNOHANG) == pid) {
+      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+      return r;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &r.status, 0);
+  return r;
+}
+
+// Ctrl-C stops a run within a fraction of a second whatever it is doing
+// (the library's target is 0.1 s of work; the bound leaves room for a
+// loaded machine and the process's exit), exits 1, says what finished and
+// writes nothing.
+void expect_prompt_interrupt(const std::string& name, const std::vector<std::string>& args,
+                             std::chrono::milliseconds delay, const std::string& finished) {
+  const std::string log = fresh_dir(name) + ".log";
+  const Interrupted r = interrupt_after(args, delay, log);
+  ASSERT_GE(r.seconds, 0.0) << name << ": did not stop within 10 s of SIGINT";
+  std::printf("[ latency  ] SIGINT to exit, %-12s %.3f s\n", name.c_str(), r.seconds);
+  EXPECT_LT(r.seconds, 2.0) << name;
+  ASSERT_TRUE(WIFEXITED(r.status)) << name;
+  EXPECT_EQ(WEXITSTATUS(r.status), 1) << name;
+  const std::string err = test::read_file(log);
+  EXPECT_NE(err.find("interrupted; finished: " + finished), std::string::npos) << err;
+  EXPECT_EQ(test::read_file(log + ".out"), "") << name;
+}
+
 TEST(RunCli, InterruptedRunExitsNonZeroAndWritesNothing) {
   // Thousands of designs to verify on long swings (tens of seconds of work):
   // interrupted after a second, during the verification.
@@ -215,33 +272,25 @@ TEST(RunCli, InterruptedRunExitsNonZeroAndWritesNothing) {
       },
       "long");
   const std::string dir = fresh_dir("long");
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string out = dir + ".log";
-    std::freopen(out.c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    ::execl(LIMBMATCH_CLI, LIMBMATCH_CLI, "run", job.c_str(), "--out", dir.c_str(), "--quiet",
-            static_cast<char*>(nullptr));
-    std::_Exit(127);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  ::kill(pid, SIGINT);
-  int status = 0;
-  bool exited = false;
-  for (int i = 0; i < 200 && !exited; ++i) {  // up to 20 s
-    exited = ::waitpid(pid, &status, WNOHANG) == pid;
-    if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  if (!exited) {
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, &status, 0);
-    FAIL() << "the run did not stop after SIGINT";
-  }
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  EXPECT_NE(test::read_file(dir + ".log").find("interrupted"), std::string::npos);
+  expect_prompt_interrupt("verification", {"run", job, "--out", dir, "--quiet"},
+                          std::chrono::milliseconds(1000), "search; no results written");
   EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(RunCli, InterruptedSearchPhaseExitsPromptly) {
+  // A grid far too fine to finish: interrupted while it is planned.
+  const std::string job = sys_h_job_with(
+      [](Json& j) {
+        j["search"] = {{"method", "grid"}, {"position_step", 0.0005}, {"mass_step", 0.001}};
+      },
+      "endless");
+  const std::string dir = fresh_dir("endless");
+  expect_prompt_interrupt("search", {"run", job, "--out", dir, "--quiet", "--force"},
+                          std::chrono::milliseconds(500), "nothing; no results written");
+  EXPECT_FALSE(fs::exists(dir));
+  // `limbmatch search` stops the same way and prints nothing.
+  expect_prompt_interrupt("search-cmd", {"search", job, "--force"}, std::chrono::milliseconds(500),
+                          "nothing; nothing printed");
 }
 
 }  // namespace

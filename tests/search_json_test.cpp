@@ -169,6 +169,22 @@ TEST(SearchCli, PrintsTheSummary) {
   EXPECT_FALSE(j["pareto"].empty());
 }
 
+// --threads means what it means for `run`: 0 = all cores, absurd counts
+// clamped to the cores with a note.
+TEST(SearchCli, ThreadsClampedToTheCores) {
+  const std::string job = test::source_path("problems/sys_h_kinematic.json");
+  const auto all = test::run_cli("search " + job + " --threads 0");
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  const int cores = Json::parse(all.out)["threads"].get<int>();
+  EXPECT_GE(cores, 1);
+  const auto absurd = test::run_cli("search " + job + " --threads 100000");
+  ASSERT_EQ(absurd.exit_code, 0) << absurd.err;
+  EXPECT_EQ(Json::parse(absurd.out)["threads"], cores);
+  EXPECT_NE(absurd.err.find("100000 threads requested, more than the"), std::string::npos)
+      << absurd.err;
+  EXPECT_EQ(test::run_cli("search " + job + " --threads -1").exit_code, 2);
+}
+
 TEST(SearchCli, BadJobAndTooLargeGridExitTwo) {
   Json doc = base_job();
   doc["design"]["thigh"]["length"] = 0.7;
@@ -182,7 +198,9 @@ TEST(SearchCli, BadJobAndTooLargeGridExitTwo) {
   const auto refused = test::run_cli("search " + file);
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_TRUE(refused.out.empty());
-  EXPECT_NE(refused.err.find("3645"), std::string::npos) << refused.err;
+  // The one refusal `run` gives too: exact point count, time estimate, --force.
+  for (const char* words : {"search.max_points", "3645 points", "roughly", "--force"})
+    EXPECT_NE(refused.err.find(words), std::string::npos) << words << " in " << refused.err;
   const auto forced = test::run_cli("search " + file + " --force");
   EXPECT_EQ(forced.exit_code, 0) << forced.err;
 }

@@ -5,9 +5,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include "limbmatch/core/version.hpp"
+#include "limbmatch/io/json_writer.hpp"
 #include "limbmatch/io/output_files.hpp"
 #include "limbmatch/io/simulation_json.hpp"
-#include "limbmatch/core/version.hpp"
 
 namespace limbmatch {
 
@@ -47,15 +48,42 @@ Json verification_json(const Verification& v, MatchLevel level) {
   return j;
 }
 
-Json results_json(const Job& job, const RunReport& report) {
+namespace {
+
+Json reported_design_json(const SearchJob& s, const ReportedDesign& d) {
+  Json dj = design_json(s.space, s.target, s.match, d.design);
+  dj["label"] = d.label;
+  dj["origin"] = d.origin;
+  if (d.refine) {
+    dj.erase("index");  // a refined design is off the grid
+    dj["solver"] = refine_report_json(s.space, *d.refine);
+  }
+  if (d.verification) dj["verification"] = verification_json(*d.verification, s.match.level);
+  return dj;
+}
+
+// The search summary as one document, its Pareto set left out (`pareto`
+// empty): the large array, streamed by the writers below.
+Json summary_without_pareto(const SearchJob& s, const SearchSummary& summary) {
+  SearchSummary head = summary;
+  head.pareto.clear();
+  return search_summary_json(s.space, s.target, s.match, head);
+}
+
+// results.json without its large arrays (`designs` and `search.pareto`
+// empty), in dump()'s key order.
+Json results_head(const Job& job, const RunReport& report) {
   const SearchJob& s = job.search;
   Json j;
   j["limbmatch_results"] = kResultsFormatVersion;
   j["limbmatch_version"] = LIMBMATCH_VERSION;
   j["job"] = resolved_job_json(job);
   j["source"] = job.source;
-  j["threads"] = report.threads;
-  j["interrupted"] = report.interrupted;
+  // The run's one thread count: what was asked (the command's or the job's,
+  // 0 = all cores) and what ran.
+  j["threads_requested"] = report.threads.requested;
+  j["threads_used"] = report.threads.used;
+  j["interrupted"] = report.cancelled;
   j["finished"] = report.finished;
   Json phases = Json::object();
   for (const PhaseTime& p : report.phases) phases[p.phase] = p.seconds;
@@ -64,26 +92,94 @@ Json results_json(const Job& job, const RunReport& report) {
   Json coeffs = Json::object();
   for (std::size_t i = 0; i < kCoefficientCount; ++i) coeffs[std::string(kCoefficientNames[i])] = target[i];
   j["reference_coefficients"] = coeffs;
-  j["search"] = search_summary_json(s.space, s.target, s.match, report.summary);
+  j["search"] = summary_without_pareto(s, report.summary);
+  j["search"].erase("threads");  // threads_used
   j["designs"] = Json::array();
-  for (const ReportedDesign& d : report.designs) {
-    Json dj = design_json(s.space, s.target, s.match, d.design);
-    dj["label"] = d.label;
-    dj["origin"] = d.origin;
-    if (d.refine) {
-      dj.erase("index");  // a refined design is off the grid
-      dj["solver"] = refine_report_json(s.space, *d.refine);
-    }
-    if (d.verification) dj["verification"] = verification_json(*d.verification, s.match.level);
-    j["designs"].push_back(std::move(dj));
-  }
   j["unconverged_refinements"] = Json::array();
-  for (const auto& [label, r] : report.unconverged) {
-    Json u = refine_report_json(s.space, r);
-    u["label"] = label;
-    j["unconverged_refinements"].push_back(std::move(u));
-  }
+  for (const ObjectiveRefinement& o : report.refinements)
+    for (const RefineSolve& solve : o.solves) {
+      if (solve.report.status == RefineStatus::converged) continue;
+      Json u = refine_report_json(s.space, solve.report);
+      u["label"] = refinement_label(o.objective, solve);
+      j["unconverged_refinements"].push_back(std::move(u));
+    }
   return j;
+}
+
+void write_pareto(JsonWriter& w, const SearchJob& s, const SearchSummary& summary) {
+  w.begin_array();
+  for (const KeptDesign& d : summary.pareto) w.value(design_json(s.space, s.target, s.match, d));
+  w.end_array();
+}
+
+// An object's members, the array under `array_key` written by `write_array`.
+template <class WriteArray>
+void write_members(JsonWriter& w, const Json& head, const std::string& array_key,
+                   WriteArray write_array) {
+  w.begin_object();
+  for (const auto& [k, v] : head.items()) {
+    w.key(k);
+    if (k == array_key)
+      write_array();
+    else
+      w.value(v);
+  }
+  w.end_object();
+}
+
+}  // namespace
+
+Json results_json(const Job& job, const RunReport& report) {
+  const SearchJob& s = job.search;
+  Json j = results_head(job, report);
+  for (const KeptDesign& d : report.summary.pareto)
+    j["search"]["pareto"].push_back(design_json(s.space, s.target, s.match, d));
+  for (const ReportedDesign& d : report.designs) j["designs"].push_back(reported_design_json(s, d));
+  return j;
+}
+
+void write_results_json(std::ostream& os, const Job& job, const RunReport& report) {
+  const SearchJob& s = job.search;
+  const Json head = results_head(job, report);
+  JsonWriter w(os, 2);
+  w.begin_object();
+  for (const auto& [k, v] : head.items()) {
+    w.key(k);
+    if (k == "designs") {
+      w.begin_array();
+      for (const ReportedDesign& d : report.designs) w.value(reported_design_json(s, d));
+      w.end_array();
+    } else if (k == "search") {
+      write_members(w, v, "pareto", [&] { write_pareto(w, s, report.summary); });
+    } else {
+      w.value(v);
+    }
+  }
+  w.end_object();
+  os << '\n';
+}
+
+void write_search_json(std::ostream& os, const Job& job, const RunReport& report) {
+  const SearchJob& s = job.search;
+  Json head = summary_without_pareto(s, report.summary);
+  if (s.refine_enabled) {
+    head["refine"] = Json::array();
+    for (const ObjectiveRefinement& o : report.refinements) {
+      Json oj;
+      oj["objective"] = o.objective.name();
+      oj["grid_best"] = o.grid_found ? Json(o.grid_best) : Json();
+      oj["solves"] = Json::array();
+      for (const RefineSolve& solve : o.solves) {
+        Json r = refine_report_json(s.space, solve.report);
+        r["start_index"] = solve.grid_index ? Json(*solve.grid_index) : Json();
+        oj["solves"].push_back(std::move(r));
+      }
+      head["refine"].push_back(std::move(oj));
+    }
+  }
+  JsonWriter w(os, 2);
+  write_members(w, head, "pareto", [&] { write_pareto(w, s, report.summary); });
+  os << '\n';
 }
 
 std::string designs_csv(const Job& job, const RunReport& report) {
@@ -144,7 +240,9 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
     }
   }
   // results.json last: its presence says the run's files are complete.
-  put("results.json", results_json(job, report).dump(2) + "\n");
+  const std::string results = (fs::path(dir) / "results.json").string();
+  write_file_atomically(results, [&](std::ostream& os) { write_results_json(os, job, report); });
+  written.push_back(results);
   // Trajectories an earlier run left (other objectives, more scenarios) would
   // pass for this run's: remove them. Nothing else in the directory is touched.
   for (const auto& entry : fs::directory_iterator(dir)) {

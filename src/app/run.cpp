@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
-#include "limbmatch/core/threads.hpp"
+#include "limbmatch/app/results.hpp"
 
 namespace limbmatch {
 
@@ -24,45 +25,70 @@ KeptDesign kept_from(const DesignSpace& space, const DesignVector& x, double lam
   return k;
 }
 
-// Starting points for objective `which`: the kept grid designs best for it
-// (search.hpp), or the centre of the space when the grid found nothing.
-std::vector<DesignVector> refine_starts(const SearchJob& job, const SearchSummary& summary,
-                                        std::size_t which) {
-  std::vector<DesignVector> starts;
-  for (const KeptDesign& d : refinement_starts(job.space, summary, which, job.refine.starts))
-    starts.push_back(d.x);
-  if (starts.empty() && job.refine.starts > 0) {
-    DesignVector centre;
-    for (const DesignLink* link : {&job.space.thigh, &job.space.shank})
-      for (const FreeMass& fm : link->free) {
-        centre.push_back(0.5 * (fm.mass.lo + fm.mass.hi));
-        centre.push_back(0.5 * (fm.position.lo + fm.position.hi));
-      }
-    starts.push_back(centre);
-  }
-  return starts;
+// A rough, deliberately pessimistic cost per grid point of each method,
+// measured on a 2-core machine (benchmarks/enumerate_bench), used only to say
+// how long a refused grid would take.
+double estimated_seconds(const SearchJob& job, std::uint64_t points) {
+  const double per_point = job.options.method == SearchMethod::grid ? 2e-9 : 2e-8;
+  return static_cast<double>(points) * per_point;
+}
+
+std::string short_number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", x);
+  return text;
 }
 
 }  // namespace
 
+GridSize grid_size(const Job& job) {
+  const SearchJob& s = job.search;
+  GridSize g;
+  g.points = grid_points(s.space, s.match, s.options);
+  g.max_points = s.options.max_points;
+  g.estimated_seconds = estimated_seconds(s, g.points);
+  g.within = static_cast<double>(g.points) <= g.max_points;
+  if (!g.within)
+    g.message = "the grid has " + std::to_string(g.points) + " points (roughly " +
+                short_number(g.estimated_seconds) + " s), more than search.max_points = " +
+                format_number(g.max_points) +
+                "; coarsen the steps, raise max_points, or force the run (--force)";
+  return g;
+}
+
+std::string refinement_label(const Objective& objective, const RefineSolve& solve) {
+  return "refined:" + objective.name() + ":" + to_string(solve.report.solver) + ":" +
+         std::to_string(solve.start);
+}
+
 RunReport run_job(const Job& job, const RunOptions& options) {
   RunReport report;
   const SearchJob& s = job.search;
-  const int threads = options.threads > 0 ? options.threads : s.options.threads;
-  report.threads = resolve_threads(threads).used;
   const Cancellation* cancel = options.cancel;
+  auto progress_of = [&](const char* phase) {
+    ProgressCallback p;
+    if (options.progress) p = [&options, phase](double f) { options.progress(phase, f); };
+    return p;
+  };
+
+  // Validate: one thread count for every phase, and the grid-size check.
+  auto t0 = Clock::now();
+  report.threads = resolve_threads(options.threads.value_or(s.options.threads));
+  const GridSize grid = grid_size(job);
+  if (!grid.within && !options.force)
+    throw InputError(job.source, {{"search.max_points", grid.message}});
+  report.phases.push_back({"validate", seconds_since(t0)});
 
   // Search.
-  auto t0 = Clock::now();
+  t0 = Clock::now();
   SearchOptions search_options = s.options;
-  search_options.threads = threads;
-  ProgressCallback progress;
-  if (options.progress) progress = [&](double f) { options.progress("search", f); };
+  search_options.threads = report.threads.used;
+  ProgressCallback search_progress = progress_of("search");
   report.summary =
-      search(s.space, s.target, s.match, search_options, s.objectives, &progress, cancel);
+      search(s.space, s.target, s.match, search_options, s.objectives, &search_progress, cancel);
   report.phases.push_back({"search", seconds_since(t0)});
   if (report.summary.cancelled) {
-    report.interrupted = true;
+    report.cancelled = true;
     return report;
   }
   report.finished.push_back("search");
@@ -76,58 +102,55 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     report.designs.push_back({"sample:" + std::to_string(i), "grid", report.summary.sample[i], {}, {}});
 
   // Refinement: every objective from its best grid designs, every solver.
+  // Only a converged solve is a design; the others are reported as solves
+  // (their x is no optimum and may be the start itself).
   if (s.refine_enabled) {
     t0 = Clock::now();
-    std::size_t done = 0, total = 0;
-    std::vector<std::vector<DesignVector>> starts;
-    for (std::size_t o = 0; o < s.objectives.size(); ++o) {
-      starts.push_back(refine_starts(s, report.summary, o));
-      total += starts.back().size() * s.refine.solvers.size();
-    }
-    for (std::size_t o = 0; o < s.objectives.size() && !cancelled(cancel); ++o) {
-      for (std::size_t k = 0; k < starts[o].size() && !cancelled(cancel); ++k) {
-        for (Solver solver : s.refine.solvers) {
-          RefineReport r = refine(s.space, s.target, s.match, s.objectives[o], starts[o][k], solver,
-                                  s.refine, cancel);
-          const std::string label = "refined:" + s.objectives[o].name() + ":" +
-                                    to_string(solver) + ":" + std::to_string(k);
-          // Only a converged solve is a design; the others are reported as
-          // solves (their x is no optimum and may be the start itself).
-          if (r.status == RefineStatus::converged)
-            report.designs.push_back(
-                {label, "refine", kept_from(s.space, r.x, r.lambda), r, {}});
-          else
-            report.unconverged.push_back({label, std::move(r)});
-          if (options.progress) options.progress("refine", static_cast<double>(++done) / total);
-        }
-      }
-    }
+    const ProgressCallback refine_progress = progress_of("refine");
+    MultistartRefinement m = refine_multistart(s.space, s.target, s.match, report.summary,
+                                               s.refine, &refine_progress, cancel);
+    report.refinements = std::move(m.objectives);
+    for (const ObjectiveRefinement& o : report.refinements)
+      for (const RefineSolve& solve : o.solves)
+        if (solve.report.status == RefineStatus::converged)
+          report.designs.push_back({refinement_label(o.objective, solve), "refine",
+                                    kept_from(s.space, solve.report.x, solve.report.lambda),
+                                    solve.report, {}});
     report.phases.push_back({"refine", seconds_since(t0)});
-    if (cancelled(cancel)) {
-      report.interrupted = true;
+    if (m.cancelled) {
+      report.cancelled = true;
       return report;
     }
     report.finished.push_back("refine");
   }
 
   // Verification of every reported design against the reference.
-  if (job.verify.enabled && !report.designs.empty()) {
+  if (options.verify && job.verify.enabled && !report.designs.empty()) {
     t0 = Clock::now();
     VerifyOptions vo = job.verify;
-    vo.threads = threads;
-    if (options.progress) vo.progress = [&](double f) { options.progress("verify", f); };
+    vo.threads = report.threads.used;
+    vo.progress = progress_of("verify");
     report.reference_runs = simulate_reference(s.reference, vo, cancel);
-    std::vector<Limb> limbs;
-    for (const auto& d : report.designs) limbs.push_back(realize(s.space, d.design.x));
-    const auto verdicts = verify_designs(limbs, report.reference_runs, s.match.level, vo, cancel);
-    for (std::size_t i = 0; i < verdicts.size(); ++i) report.designs[i].verification = verdicts[i];
+    if (!cancelled(cancel)) {
+      std::vector<Limb> limbs;
+      for (const auto& d : report.designs) limbs.push_back(realize(s.space, d.design.x));
+      const auto verdicts = verify_designs(limbs, report.reference_runs, s.match.level, vo, cancel);
+      for (std::size_t i = 0; i < verdicts.size(); ++i) report.designs[i].verification = verdicts[i];
+    }
     report.phases.push_back({"verify", seconds_since(t0)});
     if (cancelled(cancel)) {
-      report.interrupted = true;
+      report.cancelled = true;
       return report;
     }
     report.finished.push_back("verify");
   }
+
+  // A request that came after the last phase still stops the writing.
+  if (cancelled(cancel)) {
+    report.cancelled = true;
+    return report;
+  }
+  if (!options.output_dir.empty()) report.files = write_results(job, report, options.output_dir);
   return report;
 }
 

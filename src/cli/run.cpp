@@ -2,48 +2,55 @@
 // `limbmatch validate JOB` (check a job and say how large its grid is).
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "interrupt.hpp"
-#include "limbmatch/io/job.hpp"
-#include "limbmatch/app/results.hpp"
 #include "limbmatch/app/run.hpp"
+#include "limbmatch/io/job.hpp"
 
 namespace limbmatch::cli {
 
+void add_threads_option(CLI::App& cmd, int& threads) {
+  cmd.add_option("--threads", threads,
+                 "worker threads, 0 = all cores (default: the job's search.threads, whose "
+                 "default is 0); at most the cores available")
+      ->check(CLI::NonNegativeNumber);
+}
+
+std::optional<int> threads_override(int threads) {
+  return threads >= 0 ? std::optional<int>(threads) : std::nullopt;
+}
+
 namespace {
 
-// A rough, deliberately pessimistic cost per grid point of each method,
-// measured on a 2-core machine (benchmarks/enumerate_bench), used only to say
-// how long a refused grid would take.
-double estimated_seconds(const SearchJob& job, std::uint64_t points) {
-  const double per_point = job.options.method == SearchMethod::grid ? 2e-9 : 2e-8;
-  return static_cast<double>(points) * per_point;
-}
-
-// Refuses a grid larger than the job's search.max_points unless forced.
-void check_grid_size(const Job& job, bool force) {
-  const SearchJob& s = job.search;
-  const std::uint64_t points = grid_points(s.space, s.match, s.options);
-  if (force || static_cast<double>(points) <= s.options.max_points) return;
-  char text[256];
-  std::snprintf(text, sizeof text,
-                "the grid has %.3g points (roughly %.3g s), more than search.max_points = %.3g; "
-                "coarsen the steps, raise max_points, or pass --force",
-                static_cast<double>(points), estimated_seconds(s, points), s.options.max_points);
-  throw InputError(job.source, {{"search", text}});
-}
+bool show_progress(bool quiet) { return !quiet && ::isatty(STDERR_FILENO); }
 
 }  // namespace
+
+std::function<void(const std::string&, double)> terminal_progress(bool quiet) {
+  if (!show_progress(quiet)) return {};
+  return [](const std::string& phase, double f) {
+    std::fprintf(stderr, "\r%-8s %5.1f%%", phase.c_str(), 100.0 * f);
+    std::fflush(stderr);
+  };
+}
+
+void finish_progress(bool quiet) {
+  if (show_progress(quiet)) std::fprintf(stderr, "\r%-20s\r", "");
+}
+
+std::string finished_phases(const RunReport& report) {
+  std::string done;
+  for (const auto& p : report.finished) done += (done.empty() ? "" : ", ") + p;
+  return done.empty() ? "nothing" : done;
+}
 
 void add_run(CLI::App& app, Action& action) {
   struct Args {
     std::string job, out;
-    int threads = 0;
+    int threads = -1;
     bool quiet = false, force = false;
   };
   auto args = std::make_shared<Args>();
@@ -52,46 +59,39 @@ void add_run(CLI::App& app, Action& action) {
   run->add_option("JOB", args->job, "design job file (JSON)")->required();
   run->add_option("--out", args->out, "output directory (created; files are replaced whole)")
       ->required();
-  run->add_option("--threads", args->threads, "worker threads (default: the job's, else all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(*run, args->threads);
   run->add_flag("--quiet", args->quiet, "no progress on stderr");
   run->add_flag("--force", args->force, "run even a grid larger than search.max_points");
   run->callback([&action, args] {
     action = [args] {
-      const auto t0 = std::chrono::steady_clock::now();
       const Job job = load_job(args->job);
-      check_grid_size(job, args->force);
-      const double validate_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       Cancellation cancel;
-      const InterruptScope interrupts(cancel);  // Ctrl-C requests the token
-      const bool show = !args->quiet && ::isatty(STDERR_FILENO);
       RunOptions options;
-      options.threads = args->threads;
+      options.threads = threads_override(args->threads);
+      options.force = args->force;
+      options.output_dir = args->out;
+      options.progress = terminal_progress(args->quiet);
       options.cancel = &cancel;
-      if (show)
-        options.progress = [](const std::string& phase, double f) {
-          std::fprintf(stderr, "\r%-8s %5.1f%%", phase.c_str(), 100.0 * f);
-          std::fflush(stderr);
-        };
-      RunReport report = run_job(job, options);
-      report.phases.insert(report.phases.begin(), {"validate", validate_seconds});
-      if (show) std::fprintf(stderr, "\r%-20s\r", "");
-      if (report.interrupted) {
-        std::string done;
-        for (const auto& p : report.finished) done += (done.empty() ? "" : ", ") + p;
-        std::cerr << "limbmatch: interrupted; finished: " << (done.empty() ? "nothing" : done)
+      RunReport report;
+      {
+        const InterruptScope interrupts(cancel);
+        report = run_job(job, options);
+      }
+      finish_progress(args->quiet);
+      if (!report.threads.note.empty() && !args->quiet)
+        std::cerr << "limbmatch: " << report.threads.note << '\n';
+      if (report.cancelled) {
+        std::cerr << "limbmatch: interrupted; finished: " << finished_phases(report)
                   << "; no results written\n";
         return 1;
       }
-      const auto files = write_results(job, report, args->out);
       std::size_t verified = 0, checked = 0;
       for (const auto& d : report.designs)
         if (d.verification) ++checked, verified += d.verification->verified ? 1 : 0;
       if (!args->quiet)
         std::cerr << "limbmatch: " << report.summary.solutions << " solutions in "
                   << report.summary.points << " grid points; " << verified << " of " << checked
-                  << " reported designs verified; wrote " << files.size() << " files to "
+                  << " reported designs verified; wrote " << report.files.size() << " files to "
                   << args->out << '\n';
       return 0;
     };
@@ -105,14 +105,15 @@ void add_run(CLI::App& app, Action& action) {
     action = [vargs] {
       const Job job = load_job(vargs->job);
       const SearchJob& s = job.search;
-      const std::uint64_t points = grid_points(s.space, s.match, s.options);
+      const GridSize grid = grid_size(job);
       Json out = {{"valid", true},
-                  {"grid_points", points},
-                  {"max_points", s.options.max_points},
-                  {"within_max_points", static_cast<double>(points) <= s.options.max_points},
-                  {"estimated_search_seconds", estimated_seconds(s, points)},
+                  {"grid_points", grid.points},
+                  {"max_points", grid.max_points},
+                  {"within_max_points", grid.within},
+                  {"estimated_search_seconds", grid.estimated_seconds},
                   {"match", std::string(to_string(s.match.level))},
                   {"method", to_string(s.options.method)}};
+      if (!grid.within) out["refusal"] = grid.message;
       std::cout << out.dump(2) << '\n';
       return 0;
     };

@@ -1,18 +1,15 @@
-// `limbmatch search JOB.json [--threads N] [--force]`: enumerate a design
-// job's design space and print the search summary as JSON, with the
-// multi-start refinement of every objective when the job enables it. Progress goes to
-// stderr, and only when stderr is a terminal.
-#include <cstdio>
+// `limbmatch search JOB.json [--threads N] [--force]`: a design job's search
+// and refinement without verification or files (run_job), its summary as
+// JSON on stdout. Progress goes to stderr, and only when stderr is a
+// terminal; Ctrl-C stops it (exit 1, nothing printed).
 #include <iostream>
 #include <string>
-#include <vector>
-
-#include <unistd.h>
 
 #include "commands.hpp"
-#include "limbmatch/io/json_writer.hpp"
-#include "limbmatch/search/refine.hpp"
-#include "limbmatch/io/search_json.hpp"
+#include "interrupt.hpp"
+#include "limbmatch/app/results.hpp"
+#include "limbmatch/app/run.hpp"
+#include "limbmatch/io/job.hpp"
 
 namespace limbmatch::cli {
 
@@ -23,78 +20,31 @@ void add_search(CLI::App& app, Action& action) {
   auto threads = std::make_shared<int>(-1);
   auto force = std::make_shared<bool>(false);
   cmd->add_option("JOB", *file, "design job file")->required();
-  cmd->add_option("--threads", *threads, "worker threads (0 = all cores; default: the job's)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(*cmd, *threads);
   cmd->add_flag("--force", *force, "search even a grid larger than the job's max_points");
   cmd->callback([&action, file, threads, force] {
     action = [file, threads, force] {
-      const Json doc = load_json_file(*file);
-      Diagnostics diag;
-      SearchJob job = parse_search_job(doc, diag);
-      diag.throw_if_any(*file);
-      if (*threads >= 0) job.options.threads = *threads;
-      const std::uint64_t points = grid_points(job.space, job.match, job.options);
-      if (!*force && static_cast<double>(points) > job.options.max_points) {
-        diag.add("search.max_points", "the grid has " + std::to_string(points) +
-                                          " points, more than max_points = " +
-                                          format_number(job.options.max_points) +
-                                          "; raise it, coarsen the grid or pass --force");
-        diag.throw_if_any(*file);
+      const Job job = load_job(*file);
+      Cancellation cancel;
+      RunOptions options;
+      options.threads = threads_override(*threads);
+      options.force = *force;
+      options.verify = false;
+      options.progress = terminal_progress(false);
+      options.cancel = &cancel;
+      RunReport report;
+      {
+        const InterruptScope interrupts(cancel);
+        report = run_job(job, options);
       }
-      ProgressCallback progress;
-      if (::isatty(STDERR_FILENO))
-        progress = [last = -1](double f) mutable {
-          const int pct = static_cast<int>(f * 100.0);
-          if (pct != last) {
-            last = pct;
-            std::fprintf(stderr, "\rsearch: %3d%%", pct);
-            if (pct >= 100) std::fprintf(stderr, "\n");
-          }
-        };
-      SearchSummary s =
-          search(job.space, job.target, job.match, job.options, job.objectives, &progress);
-      // The Pareto set grows with the grid (4262 designs at 4 mm); it is
-      // written design by design below rather than held as one document.
-      std::vector<KeptDesign> pareto = std::move(s.pareto);
-      s.pareto.clear();
-      Json out = search_summary_json(job.space, job.target, job.match, s);
-      s.pareto = std::move(pareto);
-      if (job.refine_enabled) {
-        // Multi-start refinement of each objective from its best kept designs.
-        out["refine"] = Json::array();
-        for (std::size_t i = 0; i < s.best.size(); ++i) {
-          Json o;
-          o["objective"] = s.best[i].objective.name();
-          o["grid_best"] = s.best[i].found ? Json(s.best[i].value) : Json();
-          o["solves"] = Json::array();
-          for (const KeptDesign& start :
-               refinement_starts(job.space, s, i, job.refine.starts))
-            for (Solver solver : job.refine.solvers) {
-              Json r = refine_report_json(
-                  job.space, refine(job.space, job.target, job.match, s.best[i].objective,
-                                    start.x, solver, job.refine));
-              r["start_index"] = start.index;
-              o["solves"].push_back(r);
-            }
-          out["refine"].push_back(o);
-        }
+      finish_progress(false);
+      if (!report.threads.note.empty()) std::cerr << "limbmatch: " << report.threads.note << '\n';
+      if (report.cancelled) {
+        std::cerr << "limbmatch: interrupted; finished: " << finished_phases(report)
+                  << "; nothing printed\n";
+        return 1;
       }
-      // The summary's members in dump()'s order, the Pareto set streamed.
-      JsonWriter w(std::cout, 2);
-      w.begin_object();
-      for (const auto& [key, value] : out.items()) {
-        w.key(key);
-        if (key != "pareto") {
-          w.value(value);
-          continue;
-        }
-        w.begin_array();
-        for (const KeptDesign& d : s.pareto)
-          w.value(design_json(job.space, job.target, job.match, d));
-        w.end_array();
-      }
-      w.end_object();
-      std::cout << '\n';
+      write_search_json(std::cout, job, report);
       return 0;
     };
   });

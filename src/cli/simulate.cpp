@@ -1,8 +1,10 @@
 // `limbmatch simulate FILE [--csv OUT.csv] [--path coefficients|bodies]`: the
 // hybrid swing of a limb under a scenario, samples and event log as JSON.
+// Ctrl-C stops it (exit 1, nothing printed or written).
 #include <iostream>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "limbmatch/io/simulation_json.hpp"
 #include "limbmatch/sim/simulate.hpp"
 
@@ -28,7 +30,16 @@ void add_simulate(CLI::App& app, Action& action) {
       const SimulationFile input = load_simulation_file(*file);
       const DynamicsPath dp =
           *path == "coefficients" ? DynamicsPath::coefficients : DynamicsPath::bodies;
-      const SimResult res = simulate(input.limb, input.scenario, dp);
+      Cancellation cancel;
+      SimResult res;
+      {
+        const InterruptScope interrupts(cancel);
+        res = simulate(input.limb, input.scenario, dp, &cancel);
+      }
+      if (res.status == SimStatus::cancelled) {
+        std::cerr << "limbmatch: interrupted; nothing printed\n";
+        return 1;
+      }
       if (!csv->empty()) write_samples_csv(*csv, res.samples);
       write_simulation_json(std::cout, res, input.scenario, dp, 1);
       std::cout << '\n';

@@ -1,7 +1,10 @@
-// The results of a design job: results.json (versioned), designs.csv and
-// trajectory CSVs, each written atomically into the output directory.
+// The documents of a design job: results.json (versioned), designs.csv and
+// trajectory CSVs, each written atomically into the output directory; and
+// the summary `limbmatch search` prints. Large arrays (the Pareto set, the
+// reported designs) are streamed design by design (json_writer.hpp).
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -12,8 +15,16 @@ namespace limbmatch {
 
 inline constexpr int kResultsFormatVersion = 1;
 
+// results.json as one document (write_results_json writes the same text
+// without holding it).
 Json results_json(const Job& job, const RunReport& report);
+void write_results_json(std::ostream& os, const Job& job, const RunReport& report);
 Json verification_json(const Verification& v, MatchLevel level);
+
+// The search summary (search_json.hpp) with `threads` the threads used and,
+// when the job refines, `refine`: per objective its grid best and every solve
+// (start_index: the start's grid index, null for the centre of the space).
+void write_search_json(std::ostream& os, const Job& job, const RunReport& report);
 
 // One row per reported design: label, origin, variables, masses, lambda,
 // coefficients, largest residual, verification verdict and its figures.

@@ -1,16 +1,23 @@
-// One design job end to end: reference coefficients, search, refinement,
-// verification of every reported design. Numerical orchestration only; the
-// results documents are written by results.hpp.
+// One design job end to end, the one pipeline every front end calls (the
+// command line's `run` and `search`, a service, the Python module):
+//
+//   validate (grid-size check) -> search -> refine -> verify -> write (optional)
+//
+// Numerical orchestration only; the results documents are written by
+// results.hpp. A cancellation token stops any phase within 0.1 s of work;
+// the report then says which phases finished, and nothing is written.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "limbmatch/core/cancellation.hpp"
+#include "limbmatch/core/threads.hpp"
 #include "limbmatch/io/job.hpp"
+#include "limbmatch/search/multistart.hpp"
 #include "limbmatch/search/refine.hpp"
 #include "limbmatch/search/search.hpp"
 #include "limbmatch/verify/verify.hpp"
@@ -27,31 +34,57 @@ struct ReportedDesign {
 };
 
 struct PhaseTime {
-  std::string phase;  // "validate", "search", "refine", "verify", "write"
+  std::string phase;  // "validate", "search", "refine", "verify"
   double seconds = 0.0;
 };
 
+// The grid a job's search would cover, against its search.max_points.
+struct GridSize {
+  std::uint64_t points = 0;
+  double max_points = 0.0;
+  double estimated_seconds = 0.0;  // a rough, pessimistic estimate of the search's time [s]
+  bool within = true;              // points <= max_points
+  std::string message;             // when not within: why the run is refused and what to do
+};
+
+GridSize grid_size(const Job& job);
+
 struct RunOptions {
-  int threads = 0;  // overrides the job's search.threads when > 0
-  // A progress sink: (phase, fraction done) while a phase runs; may be empty.
-  std::function<void(const std::string&, double)> progress;
-  // Requested, stops the run at the next check of any phase (within 0.1 s of
-  // work); null = never.
-  const Cancellation* cancel = nullptr;
+  // Worker threads for every phase: 0 = all cores; absent = the job's
+  // search.threads (whose default is 0). More than the cores is clamped to
+  // them (RunReport::threads says so).
+  std::optional<int> threads;
+  bool force = false;   // run even a grid larger than search.max_points
+  bool verify = true;   // verify as the job says; false = never (limbmatch search)
+  // Where to write the results files (write_results) once every phase has
+  // finished; empty = write nothing.
+  std::string output_dir;
+  // A progress sink: (phase, fraction of it done), from any thread
+  // (serialised). May be empty.
+  std::function<void(const std::string& phase, double fraction)> progress;
+  const Cancellation* cancel = nullptr;  // null = never cancelled
 };
 
 struct RunReport {
+  ThreadCount threads;                  // requested (option or job) and used
   SearchSummary summary;
+  // Every refinement solve, per objective (empty unless the job refines).
+  // Converged solves are also reported as designs; the others only here.
+  std::vector<ObjectiveRefinement> refinements;
   std::vector<ReportedDesign> designs;
-  // Refinement solves that did not converge: (label, report), not designs.
-  std::vector<std::pair<std::string, RefineReport>> unconverged;
   std::vector<SimResult> reference_runs;  // one per verify scenario
   std::vector<PhaseTime> phases;
-  bool interrupted = false;               // stopped by the cancellation token
-  std::vector<std::string> finished;      // phases completed
-  int threads = 0;
+  bool cancelled = false;                 // stopped by the cancellation token
+  std::vector<std::string> finished;      // phases completed: "search", "refine", "verify"
+  std::vector<std::string> files;         // files written (RunOptions::output_dir)
 };
 
+// The label of a refinement solve: "refined:<objective>:<solver>:<start>".
+std::string refinement_label(const Objective& objective, const RefineSolve& solve);
+
+// Runs the job. Throws InputError (naming the job's source and
+// search.max_points) for a grid larger than search.max_points unless
+// options.force; everything else is reported.
 RunReport run_job(const Job& job, const RunOptions& options);
 
 }  // namespace limbmatch

@@ -1,0 +1,186 @@
+// The one pipeline (run_job): the grid-size check and its message, one
+// meaning of the thread count, the multi-start refinement (converged solves
+// are designs, the others listed; the centre of the space when the grid
+// finds nothing), verification on or off, and the documents it writes.
+#include "limbmatch/app/run.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "limbmatch/app/results.hpp"
+#include "test_support.hpp"
+
+namespace limbmatch {
+namespace {
+
+Job sys_h_job() {
+  Job job;
+  job.source = "sys_h_kinematic.json";
+  job.search = test::load_search_job("problems/sys_h_kinematic.json");
+  job.verify.scenarios = default_verify_scenarios();
+  job.verify.threads = job.search.options.threads;
+  return job;
+}
+
+TEST(RunJob, RefusesALargeGridWithOneMessageUnlessForced) {
+  Job job = sys_h_job();
+  job.search.options.max_points = 1000;
+  job.search.refine_enabled = false;
+  job.verify.enabled = false;
+  const GridSize g = grid_size(job);
+  EXPECT_EQ(g.points, 3645u);
+  EXPECT_FALSE(g.within);
+  for (const char* words : {"3645 points", "roughly", "max_points = 1000", "--force"})
+    EXPECT_NE(g.message.find(words), std::string::npos) << words << " in " << g.message;
+  try {
+    run_job(job, {});
+    ADD_FAILURE() << "not refused";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].path, "search.max_points");
+    EXPECT_EQ(e.problems()[0].reason, g.message);
+    EXPECT_EQ(e.source(), job.source);
+  }
+  RunOptions forced;
+  forced.force = true;
+  EXPECT_EQ(run_job(job, forced).summary.solutions, 469u);
+}
+
+TEST(RunJob, OneThreadCount) {
+  Job job = sys_h_job();
+  job.search.refine_enabled = false;
+  job.verify.enabled = false;
+  RunOptions options;
+  job.search.options.threads = 1;  // absent option: the job's
+  RunReport r = run_job(job, options);
+  EXPECT_EQ(r.threads.requested, 1);
+  EXPECT_EQ(r.threads.used, 1);
+  EXPECT_EQ(r.summary.threads, 1);
+  options.threads = 0;  // all cores
+  r = run_job(job, options);
+  EXPECT_EQ(r.threads.requested, 0);
+  EXPECT_EQ(r.threads.used, available_threads());
+  EXPECT_TRUE(r.threads.note.empty());
+  options.threads = 100000;  // absurd: clamped, and said so
+  r = run_job(job, options);
+  EXPECT_EQ(r.threads.requested, 100000);
+  EXPECT_EQ(r.threads.used, available_threads());
+  EXPECT_EQ(r.summary.threads, available_threads());
+  EXPECT_NE(r.threads.note.find("more than the"), std::string::npos) << r.threads.note;
+}
+
+// Only converged solves are designs; every solve is listed per objective, the
+// unconverged ones in results.json's unconverged_refinements.
+TEST(RunJob, ConvergedSolvesAreDesignsTheOthersListed) {
+  Job job = sys_h_job();
+  job.search.refine.solvers = {Solver::nlopt_slsqp, Solver::nlopt_cobyla, Solver::ipopt};
+  job.search.refine.starts = 2;
+  job.search.refine.max_evaluations_derivative_free = 50;  // COBYLA cannot converge in 50
+  job.verify.enabled = false;
+  const RunReport r = run_job(job, {});
+  ASSERT_EQ(r.refinements.size(), job.search.objectives.size());
+  std::size_t converged = 0, others = 0;
+  for (const ObjectiveRefinement& o : r.refinements) {
+    EXPECT_EQ(o.solves.size(), 2u * 3u) << o.objective.name();
+    for (const RefineSolve& s : o.solves) {
+      EXPECT_TRUE(s.grid_index.has_value());
+      const std::string label = refinement_label(o.objective, s);
+      const bool reported = std::any_of(r.designs.begin(), r.designs.end(),
+                                        [&](const ReportedDesign& d) { return d.label == label; });
+      EXPECT_EQ(reported, s.report.status == RefineStatus::converged) << label;
+      (s.report.status == RefineStatus::converged ? converged : others) += 1;
+    }
+  }
+  EXPECT_GT(converged, 0u);
+  EXPECT_GT(others, 0u);
+  const Json j = results_json(job, r);
+  EXPECT_EQ(j["unconverged_refinements"].size(), others);
+  for (const auto& d : j["designs"]) {
+    if (d["origin"] == "refine") {
+      EXPECT_EQ(d["solver"]["status"], "converged");
+    }
+  }
+}
+
+// A grid with no solution: each objective is refined from the centre of the
+// design space (no grid index), and what converges is reported.
+TEST(RunJob, RefinesFromTheCentreWhenTheGridFindsNothing) {
+  Job job = sys_h_job();
+  job.search.options.position_step = 0.21;  // 8 grid points, no solution
+  job.search.refine.starts = 3;
+  job.verify.enabled = false;
+  const RunReport r = run_job(job, {});
+  ASSERT_EQ(r.summary.solutions, 0u);
+  ASSERT_EQ(r.refinements.size(), job.search.objectives.size());
+  bool any_converged = false;
+  for (const ObjectiveRefinement& o : r.refinements) {
+    EXPECT_FALSE(o.grid_found);
+    ASSERT_EQ(o.solves.size(), job.search.refine.solvers.size());  // one start: the centre
+    for (const RefineSolve& s : o.solves) {
+      EXPECT_FALSE(s.grid_index.has_value());
+      EXPECT_EQ(s.report.start, design_space_centre(job.search.space));
+      any_converged |= s.report.status == RefineStatus::converged;
+    }
+  }
+  EXPECT_TRUE(any_converged);
+  EXPECT_EQ(r.finished, (std::vector<std::string>{"search", "refine"}));
+}
+
+TEST(RunJob, VerifiesOnlyWhenAsked) {
+  Job job = sys_h_job();
+  job.search.refine_enabled = false;
+  RunOptions options;
+  options.verify = false;
+  RunReport r = run_job(job, options);
+  EXPECT_EQ(r.finished, (std::vector<std::string>{"search"}));
+  for (const auto& d : r.designs) EXPECT_FALSE(d.verification.has_value());
+  options.verify = true;
+  r = run_job(job, options);
+  EXPECT_EQ(r.finished, (std::vector<std::string>{"search", "verify"}));
+  for (const auto& d : r.designs) EXPECT_TRUE(d.verification.has_value());
+}
+
+// results.json streamed design by design is the text of the whole document.
+TEST(RunJob, StreamedResultsAreTheWholeDocument) {
+  Job job = sys_h_job();
+  job.search.refine.starts = 1;
+  const RunReport r = run_job(job, {});
+  ASSERT_GT(r.summary.pareto.size(), 1u);
+  std::ostringstream streamed;
+  write_results_json(streamed, job, r);
+  const Json whole = results_json(job, r);
+  EXPECT_EQ(streamed.str(), whole.dump(2) + "\n");
+  EXPECT_EQ(whole["threads_used"], r.threads.used);
+  EXPECT_EQ(whole["threads_requested"], r.threads.requested);
+  EXPECT_FALSE(whole.contains("threads"));
+  EXPECT_FALSE(whole["search"].contains("threads"));
+  EXPECT_EQ(whole["search"]["pareto"].size(), r.summary.pareto.size());
+}
+
+// The search document: the summary with its Pareto set streamed, `threads`,
+// and `refine` per objective.
+TEST(RunJob, SearchDocumentIsTheSummaryAndTheSolves) {
+  Job job = sys_h_job();
+  job.search.refine.starts = 2;
+  RunOptions options;
+  options.verify = false;
+  const RunReport r = run_job(job, options);
+  std::ostringstream out;
+  write_search_json(out, job, r);
+  const Json j = Json::parse(out.str());
+  Json expected = search_summary_json(job.search.space, job.search.target, job.search.match,
+                                      r.summary);
+  Json without_refine = j;
+  without_refine.erase("refine");
+  EXPECT_EQ(without_refine, expected);
+  ASSERT_EQ(j["refine"].size(), job.search.objectives.size());
+  for (const auto& o : j["refine"]) {
+    EXPECT_EQ(o["solves"].size(), 2u * job.search.refine.solvers.size());
+    for (const auto& s : o["solves"]) EXPECT_TRUE(s["start_index"].is_number());
+  }
+}
+
+}  // namespace
+}  // namespace limbmatch
