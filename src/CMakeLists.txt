@@ -3,7 +3,8 @@
 # names (and theirs).
 
 limbmatch_layer(core
-  SOURCES core/format.cpp)
+  SOURCES core/format.cpp core/threads.cpp
+  PRIVATE TBB::tbb)
 
 limbmatch_layer(model
   SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp
@@ -22,7 +23,7 @@ limbmatch_layer(sim
 limbmatch_layer(search
   SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
-          search/ipopt_module.cpp
+          search/ipopt_module.cpp search/multistart.cpp
   LAYERS model
   PRIVATE TBB::tbb NLopt::nlopt ${CMAKE_DL_LIBS})
 include(${PROJECT_SOURCE_DIR}/cmake/ipopt_module.cmake)
@@ -34,7 +35,7 @@ limbmatch_layer(verify
 
 limbmatch_layer(io
   SOURCES io/json_input.cpp io/limb_json.cpp io/scenario_json.cpp io/search_json.cpp io/job.cpp
-          io/output_files.cpp
+          io/output_files.cpp io/json_writer.cpp io/simulation_json.cpp
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 
@@ -55,7 +56,7 @@ target_include_directories(limbmatch_library INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_executable(limbmatch
-  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp)
+  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)
 # build/limbmatch, as the scripts and the documents call it.

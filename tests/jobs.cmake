@@ -3,3 +3,9 @@ limbmatch_test(anthropometry_test)
 limbmatch_test(job_schema_test)
 limbmatch_test(verify_test)
 limbmatch_test(run_cli_test)
+# The streaming JSON writer.
+limbmatch_test(json_writer_test)
+# The cancellation token through every layer, with its latency figures.
+limbmatch_test(cancellation_test)
+# The one pipeline (run_job) and its documents.
+limbmatch_test(run_test)

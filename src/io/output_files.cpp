@@ -1,8 +1,8 @@
 #include "limbmatch/io/output_files.hpp"
 
-#include <csignal>
 #include <cstdio>
 #include <fcntl.h>
+#include <fstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -10,20 +10,30 @@ namespace limbmatch {
 
 namespace {
 
-std::atomic<int> g_signal{0};
+std::string temporary_for(const std::string& path) {
+  return path + ".tmp." + std::to_string(::getpid());
+}
 
-extern "C" void on_signal(int sig) {
-  if (g_signal.exchange(sig) != 0) {
-    // A second signal: the user insists. Restore the default and re-raise.
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
+// fsync, then the rename that makes the file appear whole.
+void commit(const std::string& tmp, const std::string& path) {
+  bool ok = true;
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    ok = false;
+  } else {
+    ok = ::fsync(fd) == 0;
+    ok = ::close(fd) == 0 && ok;
+  }
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path);
   }
 }
 
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_for(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + path);
   const char* p = content.data();
@@ -46,13 +56,26 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
-void install_interrupt_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write) {
+  const std::string tmp = temporary_for(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + path);
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  commit(tmp, path);
 }
-
-bool interrupted() { return g_signal.load(std::memory_order_relaxed) != 0; }
-
-int interrupt_signal() { return g_signal.load(); }
 
 }  // namespace limbmatch

@@ -118,7 +118,12 @@ const Module& ipopt_module() {
 }
 
 // The design problem's callbacks, as the module's C interface takes them.
-const DesignProblem& problem_of(const void* c) { return *static_cast<const DesignProblem*>(c); }
+struct Context {
+  const DesignProblem* problem;
+  const Cancellation* cancel;
+};
+const DesignProblem& problem_of(const void* c) { return *static_cast<const Context*>(c)->problem; }
+int should_stop_cb(const void* c) { return cancelled(static_cast<const Context*>(c)->cancel); }
 double objective_cb(const void* c, const double* x) { return problem_objective(problem_of(c), x); }
 void gradient_cb(const void* c, const double* x, double* g) {
   problem_objective_gradient(problem_of(c), x, g);
@@ -141,7 +146,7 @@ SolverAvailability ipopt_availability() {
 }
 
 SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          const RefineOptions& options) {
+                          const RefineOptions& options, const Cancellation* cancel) {
   SolverOutcome out;
   out.x = x0;
   const Module& module = ipopt_module();
@@ -158,13 +163,14 @@ SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double
     gl[i] = std::isfinite(g.lo) ? g.lo / g.length : -1e20;
     gu[i] = std::isfinite(g.hi) ? g.hi / g.length : 1e20;
   }
+  const Context context{&problem, cancel};
   const limbmatch_nlp nlp{problem.variable_count, problem.constraint_count(),
                           problem.lower.data(),   problem.upper.data(),
                           gl.data(),              gu.data(),
-                          x0.data(),              &problem,
+                          x0.data(),              &context,
                           objective_cb,           gradient_cb,
                           constraints_cb,         jacobian_cb,
-                          hessian_cb};
+                          hessian_cb,             should_stop_cb};
   const limbmatch_ipopt_settings settings{std::max(options.objective_tolerance, 1e-10),
                                           options.equality_tolerance, options.max_iterations};
   limbmatch_nlp_outcome result{};
@@ -175,6 +181,7 @@ SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double
     case LIMBMATCH_NLP_CONVERGED: out.status = RefineStatus::converged; break;
     case LIMBMATCH_NLP_INFEASIBLE: out.status = RefineStatus::infeasible; break;
     case LIMBMATCH_NLP_MAX_ITERATIONS: out.status = RefineStatus::max_iterations; break;
+    case LIMBMATCH_NLP_CANCELLED: out.status = RefineStatus::cancelled; break;
     default: out.status = RefineStatus::failed; break;
   }
   out.message = result.message;

@@ -9,7 +9,7 @@
 
 // Raised whenever a struct below or the meaning of a field changes; the module
 // refuses a call of another version (and the loader a module of another).
-#define LIMBMATCH_IPOPT_ABI 1
+#define LIMBMATCH_IPOPT_ABI 2
 #define LIMBMATCH_IPOPT_ENTRY "limbmatch_ipopt_solve"
 
 extern "C" {
@@ -32,6 +32,9 @@ struct limbmatch_nlp {
   // sigma * Hessian(f) + sum_j mult[j] * Hessian(g_j), n x n, symmetric.
   void (*hessian)(const void* context, const double* x, double sigma, const double* mult,
                   double* hess);
+  // Polled once per iteration (may be NULL): nonzero stops the solve there,
+  // status LIMBMATCH_NLP_CANCELLED.
+  int (*should_stop)(const void* context);
 };
 
 struct limbmatch_ipopt_settings {
@@ -45,6 +48,7 @@ enum limbmatch_nlp_status {
   LIMBMATCH_NLP_INFEASIBLE = 1,      // Infeasible_Problem_Detected
   LIMBMATCH_NLP_MAX_ITERATIONS = 2,  // iteration or time limit
   LIMBMATCH_NLP_FAILED = 3,          // anything else, or an exception inside Ipopt
+  LIMBMATCH_NLP_CANCELLED = 4,       // should_stop asked for it (User_Requested_Stop)
 };
 
 struct limbmatch_nlp_outcome {

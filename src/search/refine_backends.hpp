@@ -21,12 +21,14 @@ struct SolverOutcome {
   std::vector<double> x;  // all problem variables (with lambda), variable_count entries
 };
 
-// x0 must lie within the problem's bounds.
+// x0 must lie within the problem's bounds. `cancel` (may be null) stops the
+// solve from inside its callbacks: status cancelled.
 SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          Solver solver, const RefineOptions& options);
+                          Solver solver, const RefineOptions& options,
+                          const Cancellation* cancel);
 // Loads the Ipopt module on first use; `failed` with the reason if it cannot.
 SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double>& x0,
-                          const RefineOptions& options);
+                          const RefineOptions& options, const Cancellation* cancel);
 SolverAvailability ipopt_availability();
 
 }  // namespace limbmatch

@@ -97,6 +97,12 @@ class DesignTnlp : public Ipopt::TNLP {
     return true;
   }
 
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !(p_.should_stop && p_.should_stop(p_.context));
+  }
+
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -145,6 +151,7 @@ limbmatch_nlp_status map_status(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Infeasible_Problem_Detected: return LIMBMATCH_NLP_INFEASIBLE;
     case Ipopt::Maximum_Iterations_Exceeded:
     case Ipopt::Maximum_CpuTime_Exceeded: return LIMBMATCH_NLP_MAX_ITERATIONS;
+    case Ipopt::User_Requested_Stop: return LIMBMATCH_NLP_CANCELLED;
     default: return LIMBMATCH_NLP_FAILED;
   }
 }
