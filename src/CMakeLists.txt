@@ -22,6 +22,8 @@ limbmatch_layer(sim
 
 limbmatch_layer(search
   SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
+          search/enumerate_grid.cpp search/enumerate_eliminate.cpp search/enumerate_positions.cpp
+          search/link_algebra.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
           search/ipopt_module.cpp search/multistart.cpp
   LAYERS model

@@ -16,3 +16,4 @@ foreach(suite refine search_json)
     ENVIRONMENT "LIMBMATCH_IPOPT_MODULE=${CMAKE_CURRENT_BINARY_DIR}/no_such_ipopt_module.so"
     TIMEOUT 300)
 endforeach()
+limbmatch_test(link_algebra_test)
