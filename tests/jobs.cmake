@@ -1,8 +1,8 @@
 # Tests of the jobs layer (limbmatch_test(NAME) builds tests/NAME.cpp).
 limbmatch_test(anthropometry_test)
-limbmatch_test(job_schema_test)
+limbmatch_test(job_test)
 limbmatch_test(verify_test)
-limbmatch_test(run_cli_test)
+limbmatch_test(cli_run_test)
 # The streaming JSON writer.
 limbmatch_test(json_writer_test)
 # The cancellation token through every layer, with its latency figures.

@@ -3,7 +3,7 @@ limbmatch_test(design_problem_test)
 limbmatch_test(refine_test)
 limbmatch_test(enumerate_test)
 limbmatch_test(count_test)
-limbmatch_test(search_regression_test)
+limbmatch_test(search_test)
 limbmatch_test(search_json_test)
 
 # Both suites again as if the Ipopt module were missing (LIMBMATCH_IPOPT_MODULE

@@ -2,6 +2,6 @@
 limbmatch_test(body_dynamics_test)
 limbmatch_test(dop853_test)
 limbmatch_test(simulate_test)
-limbmatch_test(simulate_cli_test)
+limbmatch_test(cli_simulate_test)
 limbmatch_test(impact_test)
 limbmatch_test(event_location_test)
