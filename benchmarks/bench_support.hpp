@@ -5,7 +5,7 @@
 #include <string>
 
 #include "limbmatch/io/limb_json.hpp"
-#include "limbmatch/io/scenario_json.hpp"
+#include "limbmatch/io/simulation_json.hpp"
 #include "limbmatch/model/limb.hpp"
 #include "limbmatch/sim/scenario.hpp"
 
@@ -20,11 +20,7 @@ inline Limb sys_h() { return load_limb_file(source_path("problems/sys_h.json"));
 
 // Sys H's swing from toe-off with the inelastic wall (problems/sys_h_swing.json).
 inline Scenario toe_off_scenario() {
-  const Json doc = load_json_file(source_path("problems/sys_h_swing.json"));
-  Diagnostics diag;
-  Scenario sc = parse_scenario(doc.at("scenario"), "scenario", diag);
-  diag.throw_if_any("problems/sys_h_swing.json");
-  return sc;
+  return load_simulation_file(source_path("problems/sys_h_swing.json")).scenario;
 }
 
 }  // namespace limbmatch::bench

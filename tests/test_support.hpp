@@ -110,7 +110,7 @@ inline SearchJob load_search_job(const std::string& relative) {
 }  // namespace limbmatch::test
 
 #include "limbmatch/io/limb_json.hpp"
-#include "limbmatch/io/scenario_json.hpp"
+#include "limbmatch/io/simulation_json.hpp"
 
 namespace limbmatch::test {
 
@@ -120,11 +120,7 @@ inline Limb sys_h() { return load_limb_file(source_path("problems/sys_h.json"));
 // Sys H's swing from toe-off with the inelastic wall at 0.3 m, as shipped
 // (problems/sys_h_swing.json); tests change what they study from there.
 inline Scenario toe_off_scenario() {
-  const Json doc = load_json_file(source_path("problems/sys_h_swing.json"));
-  Diagnostics diag;
-  Scenario sc = parse_scenario(doc.at("scenario"), "scenario", diag);
-  diag.throw_if_any("problems/sys_h_swing.json");
-  return sc;
+  return load_simulation_file(source_path("problems/sys_h_swing.json")).scenario;
 }
 
 }  // namespace limbmatch::test
