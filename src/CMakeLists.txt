@@ -3,7 +3,7 @@
 # names (and theirs).
 
 limbmatch_layer(core
-  SOURCES core/format.cpp)
+  SOURCES core/format.cpp core/input_error.cpp)
 
 limbmatch_layer(model
   SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp

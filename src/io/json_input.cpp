@@ -8,43 +8,12 @@
 
 namespace limbmatch {
 
-namespace {
-
-std::string report(const std::string& source, const std::vector<InputProblem>& problems) {
-  std::string text;
-  for (const auto& p : problems) {
-    if (!text.empty()) text += '\n';
-    text += source.empty() ? "" : source + ": ";
-    text += p.path.empty() ? p.reason : p.path + ": " + p.reason;
-  }
-  return text;
-}
-
-}  // namespace
-
-InputError::InputError(std::string source, std::vector<InputProblem> problems)
-    : std::runtime_error(report(source, problems)),
-      source_(std::move(source)),
-      problems_(std::move(problems)) {}
-
 void Diagnostics::add(std::string path, std::string reason) {
   problems_.push_back({std::move(path), std::move(reason)});
 }
 
 void Diagnostics::throw_if_any(const std::string& source) const {
   if (!problems_.empty()) throw InputError(source, problems_);
-}
-
-std::string join_path(std::string_view path, std::string_view key) {
-  if (path.empty()) return std::string(key);
-  std::string p(path);
-  p += '.';
-  p += key;
-  return p;
-}
-
-std::string index_path(std::string_view path, std::size_t i) {
-  return std::string(path) + "[" + std::to_string(i) + "]";
 }
 
 std::string type_name(const Json& j) {

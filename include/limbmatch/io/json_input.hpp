@@ -2,11 +2,11 @@
 // of the offending field (e.g. `thigh.masses[1].position`) and a reason, and
 // reading goes on after a problem so that one run reports all of them.
 // This is the only place where user input is validated; the numerical core
-// trusts its (plain struct) arguments.
+// trusts its (plain struct) arguments. The problem type is the core layer's
+// (core/input_error.hpp), so that every layer can report problems.
 #pragma once
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,27 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "limbmatch/core/format.hpp"
+#include "limbmatch/core/input_error.hpp"
 
 namespace limbmatch {
 
 using Json = nlohmann::json;
-
-struct InputProblem {
-  std::string path;    // JSON path, "" for the document itself
-  std::string reason;  // what is wrong, with the value found
-};
-
-// Bad input: carries every problem found. what() is a printable report.
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string source, std::vector<InputProblem> problems);
-  const std::string& source() const { return source_; }
-  const std::vector<InputProblem>& problems() const { return problems_; }
-
- private:
-  std::string source_;
-  std::vector<InputProblem> problems_;
-};
 
 // Collects problems while a document is read.
 class Diagnostics {
@@ -48,10 +32,6 @@ class Diagnostics {
  private:
   std::vector<InputProblem> problems_;
 };
-
-// Path helpers: join("thigh", "masses") = "thigh.masses", index(p, 1) = "p[1]".
-std::string join_path(std::string_view path, std::string_view key);
-std::string index_path(std::string_view path, std::size_t i);
 
 // A JSON value's type as a user would name it ("number", "string", ...).
 std::string type_name(const Json& j);
