@@ -3,10 +3,10 @@
 # names (and theirs).
 
 limbmatch_layer(core
-  SOURCES core/format.cpp core/input_error.cpp)
+  SOURCES core/format.cpp core/input_error.cpp core/checks.cpp)
 
 limbmatch_layer(model
-  SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp
+  SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp model/validate.cpp
   LAYERS core)
 
 limbmatch_layer(dynamics
@@ -15,19 +15,19 @@ limbmatch_layer(dynamics
   PUBLIC Eigen3::Eigen)
 
 limbmatch_layer(sim
-  SOURCES sim/scenario.cpp sim/simulate.cpp
+  SOURCES sim/scenario.cpp sim/simulate.cpp sim/validate.cpp
   LAYERS dynamics
   PRIVATE Boost::headers)
 
 limbmatch_layer(search
-  SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
+  SOURCES search/design_space.cpp search/validate.cpp search/enumerate.cpp search/count.cpp search/search.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
           search/refine_ipopt.cpp
   LAYERS model
   PRIVATE TBB::tbb NLopt::nlopt PkgConfig::IPOPT)
 
 limbmatch_layer(verify
-  SOURCES verify/verify.cpp
+  SOURCES verify/verify.cpp verify/validate.cpp
   LAYERS sim
   PRIVATE TBB::tbb)
 

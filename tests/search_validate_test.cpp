@@ -1,0 +1,204 @@
+// The search layer's checks of design spaces, match specs and search and
+// refine options, called from C++ without JSON (one case per rule: field path
+// and a fragment of the reason).
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "limbmatch/search/validate.hpp"
+#include "test_support.hpp"
+
+namespace limbmatch {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string text(const std::vector<InputProblem>& ps) {
+  std::string s;
+  for (const auto& p : ps) s += p.path + ": " + p.reason + "\n";
+  return s;
+}
+
+::testing::AssertionResult one_problem(const std::vector<InputProblem>& ps, const std::string& path,
+                                       const std::string& words) {
+  if (ps.size() == 1 && ps[0].path == path && ps[0].reason.find(words) != std::string::npos)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "expected one problem at " << path << " with \""
+                                       << words << "\", got:\n" << text(ps);
+}
+
+// Paper 2's Sys H design space (problems/sys_h_kinematic.json), built in C++.
+DesignSpace sys_h_space() {
+  DesignSpace s;
+  s.thigh.length = 0.6;
+  s.shank.length = 0.5;
+  s.thigh.free = {{"m1a", {0, 8}, {0, 0.4}, PositionAnchor::joint},
+                  {"m1b", {0, 7}, {0, 0.4}, PositionAnchor::previous}};
+  s.shank.free = {{"m2a", {0, 4}, {0, 0.2}, PositionAnchor::joint},
+                  {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
+  return s;
+}
+
+TEST(ValidateDesignSpace, SysHIsValid) {
+  EXPECT_TRUE(validate(sys_h_space()).empty()) << text(validate(sys_h_space()));
+  EXPECT_TRUE(validate_search(sys_h_space(), {}, {}).empty());
+}
+
+TEST(ValidateDesignSpace, OneCasePerRule) {
+  const auto with = [](auto edit) {
+    DesignSpace s = sys_h_space();
+    edit(s);
+    return validate(s);
+  };
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.thigh.length = 0.0; }), "thigh.length",
+                          "must be > 0 m; got 0"));
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.thigh.free[0].mass = {-1.0, 2.0}; }),
+                          "thigh.free[0].mass", "lower end must be >= 0; got -1"));
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.shank.free[1].mass = {3.0, 1.0}; }),
+                          "shank.free[1].mass", "empty or inverted range [3, 1]"));
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.shank.free[0].mass = {0.0, kNaN}; }),
+                          "shank.free[0].mass", "must be finite"));
+  // An offset is named as the JSON names it.
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.thigh.free[1].position = {0.3, 0.1}; }),
+                          "thigh.free[1].offset", "inverted"));
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.shank.free[0].position = {0.6, 0.7}; }),
+                          "shank.free[0].position", "starts beyond the link (length 0.5 m)"));
+  // Fixed parts lie on the design link (its length, whatever fixed.length says).
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.thigh.fixed.masses = {{1.0, 0.7}}; }),
+                          "thigh.fixed.masses[0].position", "[0, 0.6] m; got 0.7"));
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) {
+                            s.shank.fixed.segments = {{1.0, 0.2, -0.1}};
+                          }),
+                          "shank.fixed.segments[0].inertia_com", ">= 0 kg m^2"));
+}
+
+TEST(ValidateMatch, OneCasePerRule) {
+  EXPECT_TRUE(validate(MatchSpec{MatchLevel::similar, {0.1, 1.0}}).empty());
+  // Only the similar level reads lambda.
+  EXPECT_TRUE(validate(MatchSpec{MatchLevel::kinematic, {2.0, 1.0}}).empty());
+  EXPECT_TRUE(one_problem(validate(MatchSpec{MatchLevel::similar, {1.0, 0.5}}), "lambda",
+                          "inverted"));
+  EXPECT_TRUE(one_problem(validate(MatchSpec{MatchLevel::similar, {-0.5, 1.0}}), "lambda",
+                          "lower end must be >= 0"));
+  EXPECT_TRUE(one_problem(validate(MatchSpec{MatchLevel::similar, {0.0, 0.0}}), "lambda",
+                          "must contain a positive factor"));
+}
+
+TEST(ValidateSearchOptions, OneCasePerRule) {
+  EXPECT_TRUE(validate(SearchOptions{}).empty());
+  const auto with = [](auto edit) {
+    SearchOptions o;
+    edit(o);
+    return validate(o);
+  };
+  EXPECT_TRUE(one_problem(with([](SearchOptions& o) { o.position_step = 0.0; }), "position_step",
+                          "must be > 0 m; got 0"));
+  EXPECT_TRUE(one_problem(with([](SearchOptions& o) { o.mass_step = -0.1; }), "mass_step",
+                          "must be > 0 kg; got -0.1"));
+  EXPECT_TRUE(one_problem(with([](SearchOptions& o) { o.tolerance = kNaN; }), "tolerance",
+                          "finite"));
+  EXPECT_TRUE(one_problem(with([](SearchOptions& o) { o.threads = -1; }), "threads",
+                          "must be >= 0 (0 = all cores); got -1"));
+  EXPECT_TRUE(one_problem(with([](SearchOptions& o) { o.max_points = 0.0; }), "max_points",
+                          "must be > 0"));
+}
+
+TEST(ValidateRefineOptions, OneCasePerRule) {
+  EXPECT_TRUE(validate(RefineOptions{}).empty());
+  const auto with = [](auto edit) {
+    RefineOptions o;
+    edit(o);
+    return validate(o);
+  };
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.starts = 0; }), "starts",
+                          "must be >= 1; got 0"));
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.max_iterations = 0; }), "max_iterations",
+                          "must be >= 1; got 0"));
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.max_evaluations_derivative_free = -5; }),
+                          "max_evaluations_derivative_free", ">= 1; got -5"));
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.equality_tolerance = 0.0; }),
+                          "equality_tolerance", "> 0"));
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.acceptance_tolerance = -1.0; }),
+                          "acceptance_tolerance", "> 0"));
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.objective_tolerance = kNaN; }),
+                          "objective_tolerance", "finite"));
+  EXPECT_TRUE(one_problem(with([](RefineOptions& o) { o.solvers = {static_cast<Solver>(7)}; }),
+                          "solvers[0]", "\"ipopt\""));
+}
+
+TEST(ValidateObjective, ClosestNeedsOneFiniteValuePerVariable) {
+  const DesignSpace s = sys_h_space();
+  EXPECT_TRUE(validate(Objective{}, s).empty());
+  EXPECT_TRUE(one_problem(validate(Objective{ObjectiveKind::closest, {1.0, 2.0}}, s), "closest",
+                          "must be an array of 8 numbers (mass, position variable per free "
+                          "mass); got 2"));
+  Objective o{ObjectiveKind::closest, {4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2}};
+  EXPECT_TRUE(validate(o, s).empty());
+  o.target[5] = kNaN;
+  EXPECT_TRUE(one_problem(validate(o, s), "closest[5]", "finite"));
+}
+
+TEST(ValidateSearch, PartsAtTheJobsKeysAndTheRulesThatJoinThem) {
+  DesignSpace s = sys_h_space();
+  SearchOptions o;
+  // Each part under its job key.
+  s.thigh.free[0].mass = {2.0, 1.0};
+  o.position_step = 0.0;
+  const std::vector<Objective> objectives{{}, {ObjectiveKind::closest, {1.0}}};
+  const auto ps = validate_search(s, {}, o, objectives);
+  ASSERT_EQ(ps.size(), 3u) << text(ps);
+  EXPECT_EQ(ps[0].path, "design.thigh.free[0].mass");
+  EXPECT_EQ(ps[1].path, "search.position_step");
+  EXPECT_EQ(ps[2].path, "objectives[1].closest");
+  EXPECT_TRUE(one_problem(validate_search(sys_h_space(), {MatchLevel::similar, {0.5, 0.2}}, {}),
+                          "match.lambda", "inverted"));
+  // Free masses per method.
+  s = sys_h_space();
+  s.shank.free.pop_back();
+  EXPECT_TRUE(one_problem(validate_search(s, {}, {}), "design.shank.free",
+                          "method \"eliminate\" needs exactly 2 free masses on each link (got 1)"));
+  o = SearchOptions{};
+  o.method = SearchMethod::grid;
+  EXPECT_TRUE(validate_search(s, {}, o).empty());
+  s.shank.free.clear();
+  EXPECT_TRUE(one_problem(validate_search(s, {}, o), "design.shank.free",
+                          "method \"grid\" needs 1 to 4 free masses on each link (got 0)"));
+  // The similar level: eliminate, solving for the masses.
+  const MatchSpec similar{MatchLevel::similar, {0.1, 1.0}};
+  EXPECT_TRUE(one_problem(validate_search(sys_h_space(), similar, o), "search.method",
+                          "by method \"eliminate\" only"));
+  o = SearchOptions{};
+  o.solve = SolveFor::positions;
+  EXPECT_TRUE(validate_search(sys_h_space(), {}, o).empty());
+  EXPECT_TRUE(one_problem(validate_search(sys_h_space(), similar, o), "search.solve",
+                          "solve = \"masses\" only"));
+}
+
+TEST(ValidateReachable, LinkLengthsAndReach) {
+  EXPECT_TRUE(validate_reachable(test::sys_h(), sys_h_space(), {}).empty());
+  DesignSpace s = sys_h_space();
+  s.thigh.length = 0.55;
+  EXPECT_TRUE(one_problem(validate_reachable(test::sys_h(), s, {}), "design.thigh.length",
+                          "infeasible job: kinematic equivalence needs the reference's link "
+                          "length 0.6 m"));
+  // Shank masses of at most 0.5 kg each: d <= 0.5 x 0.2 + 0.5 x 0.5 < 0.65.
+  s = sys_h_space();
+  s.shank.free[0].mass = s.shank.free[1].mass = {0.0, 0.5};
+  const auto ps = validate_reachable(test::sys_h(), s, {});
+  ASSERT_FALSE(ps.empty());
+  EXPECT_EQ(ps[0].path, "design");
+  EXPECT_NE(text(ps).find("cannot reach d = 0.6"),
+            std::string::npos)
+      << text(ps);
+  // Full equivalence also needs the masses k and s.
+  s = sys_h_space();
+  s.thigh.free[0].mass = s.thigh.free[1].mass = {0.0, 1.0};
+  EXPECT_NE(text(validate_reachable(test::sys_h(), s, {MatchLevel::full, {1, 1}}))
+                .find("design: cannot reach k = 11 kg"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace limbmatch
