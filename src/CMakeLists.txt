@@ -33,7 +33,7 @@ limbmatch_layer(verify
 
 limbmatch_layer(io
   SOURCES io/json_input.cpp io/limb_json.cpp io/scenario_json.cpp io/search_json.cpp io/job.cpp
-          io/output_files.cpp
+          io/design_json.cpp io/output_files.cpp
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 

@@ -2,6 +2,7 @@
 // path), the design and summary writers, and `limbmatch search`.
 #include <gtest/gtest.h>
 
+#include "limbmatch/io/design_json.hpp"
 #include "limbmatch/io/search_json.hpp"
 #include "test_support.hpp"
 

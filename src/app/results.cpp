@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "limbmatch/io/design_json.hpp"
 #include "limbmatch/io/output_files.hpp"
 #include "limbmatch/core/version.hpp"
 

@@ -10,8 +10,10 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "limbmatch/search/refine.hpp"
+#include "limbmatch/io/design_json.hpp"
 #include "limbmatch/io/search_json.hpp"
+#include "limbmatch/search/refine.hpp"
+#include "limbmatch/search/search.hpp"
 
 namespace limbmatch::cli {
 
