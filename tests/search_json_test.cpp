@@ -138,6 +138,54 @@ TEST(SearchJson, UnsupportedCombinationsAreSaid) {
   EXPECT_TRUE(has_problem(doc, "design.thigh.free", "exactly 2")) << dump_problems(doc);
 }
 
+// The library checks what the readers built; its problems still name what
+// the user wrote: a cone or an inertia_proximal rather than the segment they
+// became, and a field of the wrong type once, not again for its stand-in value.
+TEST(SearchJson, ProblemsPointAtTheJsonTheUserWrote) {
+  Json doc = base_job();
+  doc["design"]["thigh"]["fixed"] = {
+      {"segments", {{{"mass", 2.0}, {"com", 0.1}, {"inertia_proximal", 0.001}}}},
+      {"cones",
+       {{{"length", 0.3}, {"radius_proximal", 0.05}, {"radius_distal", 0.04}, {"density", 1000},
+         {"start", 0.5}}}}};  // its centre of mass too lies past the link
+  auto ps = problems_of(doc);
+  ASSERT_EQ(ps.size(), 2u) << dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "design.thigh.fixed.segments[0].inertia_proximal",
+                          "must be at least mass * com^2 = 0.02"));
+  EXPECT_TRUE(has_problem(doc, "design.thigh.fixed.cones[0].start", "must lie on the link"));
+  doc["design"]["thigh"]["fixed"]["cones"][0]["start"] = 0.2;
+  doc["design"]["thigh"]["fixed"]["cones"][0]["density"] = -5;
+  EXPECT_TRUE(has_problem(doc, "design.thigh.fixed.cones[0].density", "must be > 0 kg/m^3"));
+  EXPECT_EQ(problems_of(doc).size(), 2u) << dump_problems(doc);
+  doc["design"]["thigh"]["fixed"]["cones"][0]["density"] = 1000;
+  doc["design"]["thigh"]["fixed"]["segments"][0]["inertia_proximal"] = 0.03;
+  EXPECT_TRUE(problems_of(doc).empty()) << dump_problems(doc);
+
+  doc = base_job();
+  doc["design"]["shank"]["length"] = "long";
+  doc["search"]["mass_step"] = Json::array();
+  ps = problems_of(doc);
+  ASSERT_EQ(ps.size(), 2u) << dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "design.shank.length", "must be a number, got a string"));
+  EXPECT_TRUE(has_problem(doc, "search.mass_step", "must be a number, got an array"));
+}
+
+TEST(SearchJson, OptionsOutsideTheirTypesRange) {
+  Json doc = base_job();
+  doc["search"]["threads"] = -3;
+  doc["search"]["sample"] = -1;
+  doc["refine"] = {{"starts", 0}};
+  EXPECT_TRUE(has_problem(doc, "search.threads", "must be >= 0 (0 = all cores); got -3"))
+      << dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "search.sample", "must be >= 0; got -1")) << dump_problems(doc);
+  EXPECT_TRUE(has_problem(doc, "refine.starts", "must be >= 1; got 0")) << dump_problems(doc);
+  doc = base_job();
+  doc["search"]["threads"] = 1e12;
+  EXPECT_TRUE(has_problem(doc, "search.threads", "whole number")) << dump_problems(doc);
+  doc["search"]["threads"] = 5000000000LL;
+  EXPECT_TRUE(has_problem(doc, "search.threads", "got 5000000000")) << dump_problems(doc);
+}
+
 TEST(SearchJson, DesignWriterReevaluatesTheDesign) {
   Diagnostics diag;
   const SearchJob job = parse_search_job(base_job(), diag);

@@ -148,6 +148,22 @@ TEST(ScenarioJson, ReportsEveryProblemWithItsPath) {
     EXPECT_TRUE(has_problem(ps, path)) << path;
 }
 
+// A surface whose JSON could not be read is not judged on the stand-in
+// values: a zero normal says so, and the hip's side is not guessed from it.
+TEST(ScenarioJson, OneProblemPerBadSurfaceField) {
+  auto ps = problems_of(R"({"surfaces": [{"kind": "half_plane", "point": [0, -1], "normal": [0, 0]},
+                                         {"kind": "wall"}, {"kind": "ground", "y": "low"}]})");
+  ASSERT_EQ(ps.size(), 3u);
+  EXPECT_EQ(ps[0].path, "scenario.surfaces[0].normal");
+  EXPECT_EQ(ps[1].path, "scenario.surfaces[1].x");
+  EXPECT_EQ(ps[1].reason, "missing required field");
+  EXPECT_EQ(ps[2].path, "scenario.surfaces[2].y");
+  ps = problems_of(R"({"surfaces": [{"kind": "wall", "x": 0}]})");
+  ASSERT_EQ(ps.size(), 1u);
+  EXPECT_EQ(ps[0].path, "scenario.surfaces[0].x");
+  EXPECT_NE(ps[0].reason.find("would pass through the hip"), std::string::npos);
+}
+
 TEST(ScenarioJson, KneeBelowZeroIsFineWithoutTheLock) {
   EXPECT_TRUE(problems_of(R"({"initial": {"knee": -0.2}, "knee_lock": false})").empty());
 }

@@ -2,6 +2,7 @@
 
 #include "limbmatch/io/limb_json.hpp"
 #include "limbmatch/io/scenario_json.hpp"
+#include "limbmatch/verify/validate.hpp"
 
 namespace limbmatch {
 
@@ -16,26 +17,22 @@ VerifyOptions parse_verify(const Json* j, const std::string& path, Diagnostics& 
   v.path = r.choice("path", {"bodies", "coefficients"}, "bodies") == "coefficients"
                ? DynamicsPath::coefficients
                : DynamicsPath::bodies;
-  const long long max_sample = r.integer("max_sample", static_cast<long long>(v.max_sample));
-  r.require("max_sample", max_sample >= 0, "must be >= 0; got " + std::to_string(max_sample));
-  v.max_sample = static_cast<std::size_t>(std::max(0LL, max_sample));
+  v.max_sample = r.count("max_sample", v.max_sample);
   if (const Json* scenarios = r.array("scenarios", false)) {
     v.scenarios.clear();
     for (std::size_t i = 0; i < scenarios->size(); ++i)
-      v.scenarios.push_back(parse_scenario((*scenarios)[i], index_path(r.path("scenarios"), i), diag));
-    r.require("scenarios", !scenarios->empty(), "must hold at least one scenario");
+      v.scenarios.push_back(read_scenario((*scenarios)[i], index_path(r.path("scenarios"), i), diag));
   }
   if (const Json* t = r.member("thresholds", false)) {
     ObjectReader tr(*t, r.path("thresholds"), diag);
     for (auto [key, field] : {std::pair{"angle", &v.thresholds.angle},
                               std::pair{"force", &v.thresholds.force},
-                              std::pair{"event_time", &v.thresholds.event_time}}) {
+                              std::pair{"event_time", &v.thresholds.event_time}})
       *field = tr.number(key, *field);
-      tr.require(key, *field > 0.0, "must be > 0; got " + format_number(*field));
-    }
     tr.finish();
   }
   r.finish();
+  diag.add_all(path, validate(v));
   return v;
 }
 

@@ -4,12 +4,91 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace limbmatch {
 
+namespace {
+
+// Whether `path` is `outer` or lies inside it (`outer.key...`, `outer[i]...`).
+bool within(std::string_view path, std::string_view outer) {
+  if (outer.empty()) return true;
+  if (path.size() < outer.size() || path.compare(0, outer.size(), outer) != 0) return false;
+  return path.size() == outer.size() || path[outer.size()] == '.' || path[outer.size()] == '[';
+}
+
+}  // namespace
+
 void Diagnostics::add(std::string path, std::string reason) {
   problems_.push_back({std::move(path), std::move(reason)});
+  unread_.push_back(true);
+  order_.push_back(visited_.size());
+}
+
+void Diagnostics::add_form(std::string path, std::string reason) {
+  problems_.push_back({std::move(path), std::move(reason)});
+  unread_.push_back(false);
+  order_.push_back(visited_.size());
+}
+
+void Diagnostics::visit(std::string path) { visited_.push_back(std::move(path)); }
+
+// Just after the field at `path` was read, or the nearest field holding it.
+std::size_t Diagnostics::order_of(const std::string& path) const {
+  std::string p = path;
+  while (!p.empty()) {
+    for (std::size_t k = 0; k < visited_.size(); ++k)
+      if (visited_[k] == p) return k + 1;
+    const std::size_t cut = p.find_last_of(".[");
+    p.erase(cut == std::string::npos ? 0 : cut);
+  }
+  return 0;
+}
+
+void Diagnostics::alias(std::string field, std::string json, bool whole) {
+  aliases_.push_back({std::move(field), std::move(json), whole});
+}
+
+void Diagnostics::leave_unchecked(std::string path) { unchecked_.push_back(std::move(path)); }
+
+void Diagnostics::add_all(std::string_view prefix, const std::vector<InputProblem>& problems) {
+  std::vector<InputProblem> fresh;
+  for (const InputProblem& p : problems) {
+    std::string path = join_path(prefix, p.path);
+    std::string reason = p.reason;
+    // The longest alias that holds the path.
+    const Alias* a = nullptr;
+    for (const Alias& x : aliases_)
+      if (within(path, x.field) && (!a || x.field.size() > a->field.size())) a = &x;
+    if (a) {
+      std::string rest = path.substr(a->field.size());
+      if (a->whole) {
+        if (!rest.empty() && rest.front() == '.') rest.erase(0, 1);
+        if (!rest.empty()) reason = "its " + rest + " " + reason;
+        path = a->json;
+      } else {
+        path = a->json + rest;
+      }
+    }
+    bool said = false;
+    for (std::size_t i = 0; i < problems_.size() && !said; ++i) {
+      const std::string& q = problems_[i].path;
+      said = q == path || (a && within(q, path)) ||
+             (unread_[i] && (within(path, q) || within(q, path)));
+    }
+    for (std::size_t i = 0; i < unchecked_.size() && !said; ++i)
+      said = within(path, unchecked_[i]) || within(unchecked_[i], path);
+    if (!said) fresh.push_back({std::move(path), std::move(reason)});
+  }
+  // Among the readers' problems, where each field comes in the document.
+  for (InputProblem& p : fresh) {
+    const std::size_t order = order_of(p.path);
+    const auto at = std::upper_bound(order_.begin(), order_.end(), order) - order_.begin();
+    problems_.insert(problems_.begin() + at, std::move(p));
+    unread_.insert(unread_.begin() + at, false);
+    order_.insert(order_.begin() + at, order);
+  }
 }
 
 void Diagnostics::throw_if_any(const std::string& source) const {
@@ -39,6 +118,7 @@ bool ObjectReader::has(std::string_view key) const {
 
 const Json* ObjectReader::member(std::string_view key, bool required) {
   known_.emplace_back(key);
+  diag_.visit(path(key));
   if (!object_) return nullptr;
   const auto it = object_->find(key);
   if (it == object_->end()) {
@@ -93,6 +173,29 @@ long long ObjectReader::integer(std::string_view key, long long fallback) {
     return fallback;
   }
   return j->get<long long>();
+}
+
+int ObjectReader::int_number(std::string_view key, int fallback) {
+  const bool present = has(key);
+  const long long n = integer(key, fallback);
+  if (present && (n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max())) {
+    diag_.add(path(key), "must be a whole number in [" +
+                             std::to_string(std::numeric_limits<int>::min()) + ", " +
+                             std::to_string(std::numeric_limits<int>::max()) + "]; got " +
+                             std::to_string(n));
+    return fallback;
+  }
+  return static_cast<int>(n);
+}
+
+std::size_t ObjectReader::count(std::string_view key, std::size_t fallback) {
+  const bool present = has(key);
+  const long long n = integer(key, static_cast<long long>(fallback));
+  if (present && n < 0) {
+    diag_.add(path(key), "must be >= 0; got " + std::to_string(n));
+    return fallback;
+  }
+  return static_cast<std::size_t>(n);
 }
 
 bool ObjectReader::boolean(std::string_view key, bool fallback) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "limbmatch/sim/validate.hpp"
+
 namespace limbmatch {
 
 namespace {
@@ -23,25 +25,21 @@ std::optional<Vec2> parse_pair(ObjectReader& r, std::string_view key) {
   return v;
 }
 
-Surface parse_surface(const Json& j, const std::string& path, Diagnostics& diag) {
+// The JSON forms of a surface: a wall by its x, a ground by its y, a
+// half-plane by a point and a normal of any length (normalised here).
+Surface read_surface(const Json& j, const std::string& path, Diagnostics& diag) {
   ObjectReader r(j, path, diag);
   Surface s;
   const bool has_kind = r.has("kind");
   const std::string kind = r.choice("kind", {"wall", "ground", "half_plane"}, "");
   if (r.is_object() && !has_kind) diag.add(r.path("kind"), "missing required field");
   s.restitution = r.number("restitution", 0.0);
-  r.require("restitution", s.restitution >= 0.0 && s.restitution <= 1.0,
-            "must lie in [0, 1]; got " + format_number(s.restitution));
   const std::string knee = r.choice("knee", {"rigid", "impulse"}, "rigid");
   const KneeImpact k = knee == "impulse" ? KneeImpact::impulse : KneeImpact::rigid;
   if (kind == "wall") {
-    const double x = r.number("x");
-    r.require("x", x != 0.0, "must not be 0: the wall would pass through the hip");
-    s = make_wall(x, s.restitution, k);
+    s = make_wall(r.number("x"), s.restitution, k);
   } else if (kind == "ground") {
-    const double y = r.number("y");
-    r.require("y", y < 0.0, "must be < 0 m (below the hip); got " + format_number(y));
-    s = make_ground(y, s.restitution, k);
+    s = make_ground(r.number("y"), s.restitution, k);
   } else if (kind == "half_plane") {
     const auto point = parse_pair(r, "point");
     const auto normal = parse_pair(r, "normal");
@@ -57,18 +55,15 @@ Surface parse_surface(const Json& j, const std::string& path, Diagnostics& diag)
         diag.add(r.path("normal"), "must not be the zero vector");
       }
     }
-    if (point && normal && normal->norm() > 0.0)
-      r.require("point", surface_gap(s, Vec2::Zero()) > 0.0,
-                "the hip must lie on the free side of the boundary (the normal points out of "
-                "the obstacle); got a hip gap of " +
-                    format_number(surface_gap(s, Vec2::Zero())) + " m");
+    // Which side the hip is on is said at the point, and needs the normal.
+    if (!normal || normal->norm() == 0.0) diag.leave_unchecked(r.path("point"));
   }
   r.finish();
   return s;
 }
 
-std::vector<TorqueKnot> parse_torques(const Json& arr, const std::string& path,
-                                      Diagnostics& diag) {
+std::vector<TorqueKnot> read_torques(const Json& arr, const std::string& path,
+                                     Diagnostics& diag) {
   std::vector<TorqueKnot> table;
   for (std::size_t i = 0; i < arr.size(); ++i) {
     ObjectReader r(arr[i], index_path(path, i), diag);
@@ -76,10 +71,6 @@ std::vector<TorqueKnot> parse_torques(const Json& arr, const std::string& path,
     k.t = r.number("t");
     k.hip = r.number("hip", 0.0);
     k.knee = r.number("knee", 0.0);
-    if (!table.empty())
-      r.require("t", k.t > table.back().t,
-                "must be greater than the previous knot's " + format_number(table.back().t) +
-                    " s; got " + format_number(k.t));
     r.finish();
     table.push_back(k);
   }
@@ -97,7 +88,7 @@ std::string_view kind_name(SurfaceKind k) {
 
 }  // namespace
 
-Scenario parse_scenario(const Json& j, const std::string& path, Diagnostics& diag) {
+Scenario read_scenario(const Json& j, const std::string& path, Diagnostics& diag) {
   ObjectReader r(j, path, diag);
   Scenario sc;
   if (const Json* init = r.member("initial", false)) {
@@ -109,33 +100,16 @@ Scenario parse_scenario(const Json& j, const std::string& path, Diagnostics& dia
     ri.finish();
   }
   sc.duration = r.number("duration", sc.duration);
-  r.require("duration", sc.duration > 0.0, "must be > 0 s; got " + format_number(sc.duration));
   sc.sample_interval = r.number("sample_interval", sc.sample_interval);
-  r.require("sample_interval", sc.sample_interval > 0.0,
-            "must be > 0 s; got " + format_number(sc.sample_interval));
-  if (sc.duration > 0.0 && sc.sample_interval > 0.0)
-    r.require("sample_interval", sc.duration / sc.sample_interval <= 1e7,
-              "gives more than 10^7 samples over the duration; choose a larger interval");
   sc.gravity = r.number("gravity", sc.gravity);
-  r.require("gravity", sc.gravity >= 0.0,
-            "must be >= 0 m/s^2; got " + format_number(sc.gravity));
   sc.knee_lock = r.boolean("knee_lock", sc.knee_lock);
-  if (sc.knee_lock && sc.initial.knee < 0.0)
-    diag.add(join_path(r.path("initial"), "knee"),
-             "must be >= 0 rad with knee_lock on (the stop forbids hyperextension); got " +
-                 format_number(sc.initial.knee));
   if (const Json* surfaces = r.array("surfaces", false))
     for (std::size_t i = 0; i < surfaces->size(); ++i)
-      sc.surfaces.push_back(
-          parse_surface((*surfaces)[i], index_path(r.path("surfaces"), i), diag));
+      sc.surfaces.push_back(read_surface((*surfaces)[i], index_path(r.path("surfaces"), i), diag));
   if (const Json* tol = r.member("tolerance", false)) {
     ObjectReader rt(*tol, r.path("tolerance"), diag);
     sc.tolerance.relative = rt.number("relative", sc.tolerance.relative);
     sc.tolerance.absolute = rt.number("absolute", sc.tolerance.absolute);
-    rt.require("relative", sc.tolerance.relative >= 1e-15 && sc.tolerance.relative < 1.0,
-               "must lie in [1e-15, 1); got " + format_number(sc.tolerance.relative));
-    rt.require("absolute", sc.tolerance.absolute >= 1e-15 && sc.tolerance.absolute < 1.0,
-               "must lie in [1e-15, 1); got " + format_number(sc.tolerance.absolute));
     rt.finish();
   }
   const std::string stepper =
@@ -146,21 +120,20 @@ Scenario parse_scenario(const Json& j, const std::string& path, Diagnostics& dia
   if (const Json* stop = r.member("stop", false)) {
     ObjectReader rs(*stop, r.path("stop"), diag);
     sc.stop.first_contact = rs.boolean("first_contact", false);
-    const long long n = rs.integer("after_events", 0);
-    rs.require("after_events", n >= 0 && n <= 1000000,
-               "must be a count in [0, 10^6] (0 = never); got " + std::to_string(n));
-    sc.stop.after_events = static_cast<int>(std::clamp(n, 0LL, 1000000LL));
+    sc.stop.after_events = rs.int_number("after_events", 0);
     rs.finish();
   }
-  const long long cap = r.integer("max_events", sc.max_events);
-  r.require("max_events", cap >= 1 && cap <= 1000000,
-            "must be a count in [1, 10^6]; got " + std::to_string(cap));
-  sc.max_events = static_cast<int>(std::clamp(cap, 1LL, 1000000LL));
+  sc.max_events = r.int_number("max_events", sc.max_events);
   sc.max_step = r.number("max_step", sc.max_step);
-  r.require("max_step", sc.max_step > 0.0, "must be > 0 s; got " + format_number(sc.max_step));
   if (const Json* torques = r.array("torques", false))
-    sc.torques = parse_torques(*torques, r.path("torques"), diag);
+    sc.torques = read_torques(*torques, r.path("torques"), diag);
   r.finish();
+  return sc;
+}
+
+Scenario parse_scenario(const Json& j, const std::string& path, Diagnostics& diag) {
+  Scenario sc = read_scenario(j, path, diag);
+  diag.add_all(path, validate(sc));
   return sc;
 }
 

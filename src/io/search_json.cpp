@@ -1,56 +1,45 @@
 #include "limbmatch/io/search_json.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <climits>
 
-#include "limbmatch/search/search_options.hpp"
 #include "limbmatch/io/limb_json.hpp"
+#include "limbmatch/search/validate.hpp"
 
 namespace limbmatch {
 
 namespace {
 
-// [lo, hi] as a two-number array, 0 <= lo <= hi.
-Range parse_range(ObjectReader& r, std::string_view key, const char* unit) {
+// [lo, hi] as a two-number array (its rules: search/validate.hpp).
+Range read_range(ObjectReader& r, std::string_view key, const char* unit) {
   Range out;
   const Json* j = r.member(key, false);
   if (!j) return out;
-  const std::string path = r.path(key);
   if (!j->is_array() || j->size() != 2 || !(*j)[0].is_number() || !(*j)[1].is_number()) {
-    r.diagnostics().add(path, std::string("must be a range [lo, hi] of two numbers [") + unit +
-                                  "]; got " + j->dump());
+    r.diagnostics().add(r.path(key), std::string("must be a range [lo, hi] of two numbers [") +
+                                         unit + "]; got " + j->dump());
     return out;
   }
-  out = {(*j)[0].get<double>(), (*j)[1].get<double>()};
-  if (!(out.lo >= 0.0))
-    r.diagnostics().add(path, "lower end must be >= 0; got " + format_number(out.lo));
-  else if (!(out.hi >= out.lo))
-    r.diagnostics().add(path, "empty or inverted range [" + format_number(out.lo) + ", " +
-                                  format_number(out.hi) + "]");
-  return out;
+  return {(*j)[0].get<double>(), (*j)[1].get<double>()};
 }
 
-FreeMass parse_free(const Json& j, const std::string& path, const std::string& fallback_name,
-                    double length, Diagnostics& diag) {
+FreeMass read_free(const Json& j, const std::string& path, const std::string& fallback_name,
+                   Diagnostics& diag) {
   ObjectReader r(j, path, diag);
   FreeMass fm;
   fm.name = r.string("name", fallback_name);
   if (!r.has("mass")) r.member("mass", true);
-  fm.mass = parse_range(r, "mass", "kg");
+  fm.mass = read_range(r, "mass", "kg");
   const bool has_pos = r.has("position"), has_off = r.has("offset");
   if (r.is_object() && has_pos == has_off)
-    diag.add(path, "give exactly one of `position` (from the joint) and `offset` (from the "
-                   "previous free mass)");
+    diag.add_form(path, "give exactly one of `position` (from the joint) and `offset` (from the "
+                        "previous free mass)");
   if (has_off) {
     fm.anchor = PositionAnchor::previous;
-    fm.position = parse_range(r, "offset", "m");
+    fm.position = read_range(r, "offset", "m");
   } else {
-    fm.position = parse_range(r, "position", "m");
+    fm.position = read_range(r, "position", "m");
   }
-  const char* key = has_off ? "offset" : "position";
-  if (length > 0.0 && fm.position.lo > length)
-    r.require(key, false,
-              "starts beyond the link (length " + format_number(length) + " m): no mass can be on it");
   r.finish();
   return fm;
 }
@@ -61,17 +50,16 @@ std::string default_name(const char* prefix, std::size_t i) {
   return name;
 }
 
-DesignLink parse_design_link(const Json& j, const std::string& path, const Link& reference,
-                             const char* prefix, Diagnostics& diag) {
+DesignLink read_design_link(const Json& j, const std::string& path, const Link& reference,
+                            const char* prefix, Diagnostics& diag) {
   ObjectReader r(j, path, diag);
   DesignLink link;
   link.length = r.number("length", reference.length);
-  r.require("length", link.length > 0.0, "must be > 0 m; got " + format_number(link.length));
   if (const Json* fixed = r.member("fixed", false)) {
     if (fixed->is_object()) {
       Json copy = *fixed;
       copy["length"] = link.length;
-      link.fixed = parse_link(copy, r.path("fixed"), diag);
+      link.fixed = read_link(copy, r.path("fixed"), diag);
     } else {
       diag.add(r.path("fixed"), "must be an object; got " + type_name(*fixed));
     }
@@ -79,14 +67,13 @@ DesignLink parse_design_link(const Json& j, const std::string& path, const Link&
   link.fixed.length = link.length;
   if (const Json* free = r.array("free", true))
     for (std::size_t i = 0; i < free->size(); ++i)
-      link.free.push_back(parse_free((*free)[i], index_path(r.path("free"), i),
-                                     default_name(prefix, i),
-                                     link.length, diag));
+      link.free.push_back(
+          read_free((*free)[i], index_path(r.path("free"), i), default_name(prefix, i), diag));
   r.finish();
   return link;
 }
 
-MatchSpec parse_match(const Json* j, const std::string& path, Diagnostics& diag) {
+MatchSpec read_match(const Json* j, const std::string& path, Diagnostics& diag) {
   MatchSpec m;
   if (!j) return m;
   auto level_of = [&](const std::string& s) {
@@ -108,9 +95,8 @@ MatchSpec parse_match(const Json* j, const std::string& path, Diagnostics& diag)
   }
   m.level = level_of(r.string("level", "kinematic"));
   if (r.has("lambda")) {
-    m.lambda = parse_range(r, "lambda", "1");
+    m.lambda = read_range(r, "lambda", "1");
     r.require("lambda", m.level == MatchLevel::similar, "applies to the similar level only");
-    r.require("lambda", m.lambda.hi > 0.0, "must contain a positive factor");
   } else if (m.level == MatchLevel::similar) {
     m.lambda = {0.1, 1.0};
   }
@@ -118,7 +104,7 @@ MatchSpec parse_match(const Json* j, const std::string& path, Diagnostics& diag)
   return m;
 }
 
-SearchOptions parse_options(const Json* j, const std::string& path, Diagnostics& diag) {
+SearchOptions read_options(const Json* j, const std::string& path, Diagnostics& diag) {
   SearchOptions o;
   if (!j) return o;
   ObjectReader r(*j, path, diag);
@@ -129,24 +115,15 @@ SearchOptions parse_options(const Json* j, const std::string& path, Diagnostics&
   o.position_step = r.number("position_step", o.position_step);
   o.mass_step = r.number("mass_step", o.mass_step);
   o.tolerance = r.number("tolerance", o.tolerance);
-  const long long sample = r.integer("sample", 20);
-  const long long threads = r.integer("threads", 0);
+  o.sample = r.count("sample", o.sample);
+  // More threads than any machine has are quietly capped.
+  o.threads = std::min(r.int_number("threads", 0), 4096);
   o.max_points = r.number("max_points", o.max_points);
-  r.require("position_step", o.position_step > 0.0,
-            "must be > 0 m; got " + format_number(o.position_step));
-  r.require("mass_step", o.mass_step > 0.0, "must be > 0 kg; got " + format_number(o.mass_step));
-  r.require("tolerance", o.tolerance > 0.0, "must be > 0; got " + format_number(o.tolerance));
-  r.require("sample", sample >= 0, "must be >= 0");
-  r.require("threads", threads >= 0, "must be >= 0 (0 = all cores)");
-  r.require("max_points", o.max_points > 0.0, "must be > 0");
-  o.sample = static_cast<std::size_t>(std::max(0LL, sample));
-  o.threads = static_cast<int>(std::clamp(threads, 0LL, 4096LL));
   r.finish();
   return o;
 }
 
-std::vector<Objective> parse_objectives(const Json* j, const std::string& path,
-                                        std::size_t variables, Diagnostics& diag) {
+std::vector<Objective> read_objectives(const Json* j, const std::string& path, Diagnostics& diag) {
   std::vector<Objective> out;
   if (!j) {
     for (auto k : {ObjectiveKind::min_mass, ObjectiveKind::max_mass, ObjectiveKind::min_ratio,
@@ -167,27 +144,30 @@ std::vector<Objective> parse_objectives(const Json* j, const std::string& path,
       else if (s == "max_mass") out.push_back({ObjectiveKind::max_mass, {}});
       else if (s == "min_ratio") out.push_back({ObjectiveKind::min_ratio, {}});
       else if (s == "max_ratio") out.push_back({ObjectiveKind::max_ratio, {}});
-      else
+      else {
         diag.add(p, "must be \"min_mass\", \"max_mass\", \"min_ratio\", \"max_ratio\" or "
                     "{\"closest\": [...]}; got \"" + s + "\"");
+        out.push_back({});  // keeps the later objectives at their JSON index
+      }
     } else if (o.is_object() && o.size() == 1 && o.contains("closest")) {
       const Json& t = o["closest"];
       Objective obj{ObjectiveKind::closest, {}};
-      if (!t.is_array() || t.size() != variables ||
+      if (!t.is_array() ||
           !std::all_of(t.begin(), t.end(), [](const Json& v) { return v.is_number(); }))
-        diag.add(join_path(p, "closest"), "must be an array of " + std::to_string(variables) +
-                                              " numbers (mass, position variable per free mass)");
+        diag.add(join_path(p, "closest"),
+                 "must be an array of numbers (mass, position variable per free mass)");
       else
         for (const auto& v : t) obj.target.push_back(v.get<double>());
       out.push_back(obj);
     } else {
       diag.add(p, "must be an objective name or {\"closest\": [...]}");
+      out.push_back({});
     }
   }
   return out;
 }
 
-void parse_refine(const Json* j, const std::string& path, SearchJob& job, Diagnostics& diag) {
+void read_refine(const Json* j, const std::string& path, SearchJob& job, Diagnostics& diag) {
   if (!j) return;
   ObjectReader r(*j, path, diag);
   job.refine_enabled = r.boolean("enabled", true);
@@ -203,102 +183,8 @@ void parse_refine(const Json* j, const std::string& path, SearchJob& job, Diagno
                  "must be \"nlopt_slsqp\", \"nlopt_cobyla\" or \"ipopt\"");
     }
   }
-  const long long starts = r.integer("starts", static_cast<long long>(job.refine.starts));
-  r.require("starts", starts >= 1, "must be >= 1");
-  job.refine.starts = static_cast<std::size_t>(std::max(1LL, starts));
+  job.refine.starts = r.count("starts", job.refine.starts);
   r.finish();
-}
-
-// Interval bounds of a link's (M, S, J) over its design space.
-struct MomentBounds {
-  Range M, S, J;
-};
-
-MomentBounds link_bounds(const DesignLink& link) {
-  const LinkMoments f = moments(link.fixed);
-  MomentBounds b{{f.mass, f.mass}, {f.first, f.first}, {f.second, f.second}};
-  double rlo = 0.0, rhi = 0.0;
-  for (const FreeMass& fm : link.free) {
-    const bool prev = fm.anchor == PositionAnchor::previous;
-    rlo = std::min(link.length, (prev ? rlo : 0.0) + fm.position.lo);
-    rhi = std::min(link.length, (prev ? rhi : 0.0) + fm.position.hi);
-    b.M.lo += fm.mass.lo;
-    b.M.hi += fm.mass.hi;
-    b.S.lo += fm.mass.lo * rlo;
-    b.S.hi += fm.mass.hi * rhi;
-    b.J.lo += fm.mass.lo * rlo * rlo;
-    b.J.hi += fm.mass.hi * rhi * rhi;
-  }
-  return b;
-}
-
-void check_reachable(const SearchJob& job, Diagnostics& diag) {
-  const MomentBounds t = link_bounds(job.space.thigh), s = link_bounds(job.space.shank);
-  const double l1 = job.space.thigh.length;
-  const Coefficients& c = job.target;
-  struct Item {
-    const char* name;
-    Range reach;
-    double target;
-    bool scaled;
-    const char* unit;
-  };
-  const std::vector<Item> items = {
-      {"a", s.J, c.a, true, "kg m^2"},
-      {"d", s.S, c.d, true, "kg m"},
-      {"e", {t.S.lo + s.M.lo * l1, t.S.hi + s.M.hi * l1}, c.e, true, "kg m"},
-      {"f", {t.J.lo + s.M.lo * l1 * l1, t.J.hi + s.M.hi * l1 * l1}, c.f, true, "kg m^2"},
-      {"k", {t.M.lo + s.M.lo, t.M.hi + s.M.hi}, c.k, false, "kg"},
-      {"s", s.M, c.s, false, "kg"},
-  };
-  const MatchLevel level = job.match.level;
-  for (const Item& it : items) {
-    const bool mass = it.name[0] == 'k' || it.name[0] == 's';
-    if (mass && level != MatchLevel::full) continue;
-    Range want{it.target, it.target};
-    if (level == MatchLevel::similar && it.scaled)
-      want = {it.target * job.match.lambda.lo, it.target * job.match.lambda.hi};
-    const double slack = 1e-9 * (std::abs(it.target) + 1e-12);
-    if (it.reach.hi < want.lo - slack || it.reach.lo > want.hi + slack) {
-      std::string msg = "cannot reach ";
-      msg += it.name;
-      msg += " = ";
-      if (want.lo == want.hi) {
-        msg += format_number(want.lo);
-      } else {
-        msg += '[';
-        msg += format_number(want.lo);
-        msg += ", ";
-        msg += format_number(want.hi);
-        msg += ']';
-      }
-      msg += " ";
-      msg += it.unit;
-      msg += ": the design space gives [" + format_number(it.reach.lo) + ", " +
-             format_number(it.reach.hi) + "] ";
-      msg += it.unit;
-      diag.add("design", msg);
-    }
-  }
-}
-
-void check_supported(const SearchJob& job, Diagnostics& diag) {
-  const SearchOptions& o = job.options;
-  for (const auto& [link, key] : {std::pair{&job.space.thigh, "design.thigh.free"},
-                                  std::pair{&job.space.shank, "design.shank.free"}}) {
-    const std::size_t n = link->free.size();
-    if (o.method == SearchMethod::eliminate && n != 2)
-      diag.add(key, "method \"eliminate\" needs exactly 2 free masses on each link (got " +
-                        std::to_string(n) + "); use method \"grid\"");
-    if (o.method == SearchMethod::grid && (n < 1 || n > kMaxFreePerLink))
-      diag.add(key, "method \"grid\" needs 1 to " + std::to_string(kMaxFreePerLink) +
-                        " free masses on each link (got " + std::to_string(n) + ")");
-  }
-  if (o.method == SearchMethod::eliminate && o.solve == SolveFor::positions &&
-      job.match.level == MatchLevel::similar)
-    diag.add("search.solve", "the similar level is searched with solve = \"masses\" only");
-  if (o.method == SearchMethod::grid && job.match.level == MatchLevel::similar)
-    diag.add("search.method", "the similar level is searched by method \"eliminate\" only");
 }
 
 }  // namespace
@@ -317,35 +203,25 @@ SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
   if (const Json* ref = r.member("reference", true)) job.reference = parse_reference(*ref, "reference", diag);
   const bool reference_ok = diag.problems().size() == before;
   if (reference_ok) job.target = coefficients(job.reference);
-  job.match = parse_match(r.member("match", false), "match", diag);
+  job.match = read_match(r.member("match", false), "match", diag);
   if (const Json* design = r.member("design", true)) {
     ObjectReader d(*design, "design", diag);
     if (const Json* t = d.member("thigh", true))
-      job.space.thigh = parse_design_link(*t, "design.thigh", job.reference.thigh, "m1", diag);
+      job.space.thigh = read_design_link(*t, "design.thigh", job.reference.thigh, "m1", diag);
     if (const Json* s = d.member("shank", true))
-      job.space.shank = parse_design_link(*s, "design.shank", job.reference.shank, "m2", diag);
+      job.space.shank = read_design_link(*s, "design.shank", job.reference.shank, "m2", diag);
     d.finish();
   }
-  job.options = parse_options(r.member("search", false), "search", diag);
-  job.objectives =
-      parse_objectives(r.member("objectives", false), "objectives", job.space.variable_count(), diag);
-  parse_refine(r.member("refine", false), "refine", job, diag);
+  job.options = read_options(r.member("search", false), "search", diag);
+  job.objectives = read_objectives(r.member("objectives", false), "objectives", diag);
+  read_refine(r.member("refine", false), "refine", job, diag);
   r.member("verify", false);  // read by the job layer
   r.member("output", false);
   r.finish();
+  diag.add_all("", validate_search(job.space, job.match, job.options, job.objectives));
+  diag.add_all("refine", validate(job.refine));
   if (!diag.empty() || !reference_ok) return job;
-  // b = d l1 and h = l1 + l2 force equal link lengths at every level.
-  for (const auto& [len, ref, path] :
-       {std::tuple{job.space.thigh.length, job.reference.thigh.length, "design.thigh.length"},
-        std::tuple{job.space.shank.length, job.reference.shank.length, "design.shank.length"}})
-    if (std::abs(len - ref) > 1e-12 * ref)
-      diag.add(path, "infeasible job: " + std::string(to_string(job.match.level)) +
-                         " equivalence needs the reference's link length " + format_number(ref) +
-                         " m (b = d l1 and h = l1 + l2 force equal lengths); got " +
-                         format_number(len) + " m");
-  if (!diag.empty()) return job;
-  check_supported(job, diag);
-  check_reachable(job, diag);
+  diag.add_all("", validate_reachable(job.reference, job.space, job.match));
   return job;
 }
 

@@ -15,9 +15,14 @@
 
 namespace limbmatch {
 
-// Reads and checks a limb object at `path` (every problem goes to `diag`).
+// Reads and checks a limb object at `path` (every problem goes to `diag`):
+// the JSON's shape here, the values by validate() (model/validate.hpp).
 Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag);
 Link parse_link(const Json& j, const std::string& path, Diagnostics& diag);
+// Reads a link's JSON without checking its values, for a caller whose own
+// validate() checks them (a design link's fixed parts); records in `diag`
+// which JSON each derived segment came from (cones, inertia_proximal).
+Link read_link(const Json& j, const std::string& path, Diagnostics& diag);
 
 // A design job's `reference`: a limb object as above (anthropometric presets
 // are read here too, see anthropometry.hpp).

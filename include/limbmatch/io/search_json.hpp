@@ -1,6 +1,7 @@
-// The search part of a design job (README "Design search"): parsing of
+// The search part of a design job (README "Design search"): reading of
 // `reference`, `design`, `match`, `search`, `objectives` and `refine`. The
-// JSON writers for designs and search summaries are in design_json.hpp.
+// readers check the JSON's shape; the rules on the values are the search
+// layer's (search/validate.hpp). The writers are in design_json.hpp.
 #pragma once
 
 #include <string>
@@ -27,7 +28,9 @@ struct SearchJob {
 
 // Reads a whole design-job document. `verify` and `output` are accepted
 // without being read (the job layer reads them); every other unknown key and
-// every problem (with its JSON path) goes to `diag`.
+// every problem (with its JSON path) goes to `diag`: the JSON's shape, then
+// validate_search() and validate(RefineOptions) on what was read, then, when
+// all is well, whether the reference can be matched (validate_reachable).
 SearchJob parse_search_job(const Json& doc, Diagnostics& diag);
 
 }  // namespace limbmatch
