@@ -1,13 +1,20 @@
 // The search layer's checks of design spaces, match specs and search and
 // refine options, called from C++ without JSON (one case per rule: field path
-// and a fragment of the reason).
+// and a fragment of the reason); search(), plan_enumeration(),
+// count_solutions() and refine() refusing invalid arguments at entry; and the
+// regression that five free masses on a link with method "grid" once overran
+// a stack buffer in the enumeration.
 #include <limits>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "limbmatch/search/count.hpp"
+#include "limbmatch/search/refine.hpp"
+#include "limbmatch/search/search.hpp"
 #include "limbmatch/search/validate.hpp"
+#include "search/enumerate.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {
@@ -40,6 +47,8 @@ DesignSpace sys_h_space() {
                   {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
   return s;
 }
+
+const Coefficients kTarget = coefficients(test::sys_h());
 
 TEST(ValidateDesignSpace, SysHIsValid) {
   EXPECT_TRUE(validate(sys_h_space()).empty()) << text(validate(sys_h_space()));
@@ -198,6 +207,99 @@ TEST(ValidateReachable, LinkLengthsAndReach) {
   EXPECT_NE(text(validate_reachable(test::sys_h(), s, {MatchLevel::full, {1, 1}}))
                 .find("design: cannot reach k = 11 kg"),
             std::string::npos);
+}
+
+// ---- Entry checks
+
+template <class F>
+std::vector<InputProblem> refused(F call, const std::string& source) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), source) << e.what();
+    return e.problems();
+  }
+  ADD_FAILURE() << source << " accepted invalid input";
+  return {};
+}
+
+TEST(EntryChecks, SearchPlanAndCountRefuseInvalidArguments) {
+  DesignSpace s = sys_h_space();
+  s.shank.free[1].mass = {3.0, 1.0};
+  SearchOptions o;
+  EXPECT_TRUE(one_problem(refused([&] { search(s, kTarget, {}, o, {}); }, "search"),
+                          "design.shank.free[1].mass", "inverted"));
+  EXPECT_TRUE(one_problem(
+      refused([&] { plan_enumeration(s, kTarget, {}, o); }, "plan_enumeration"),
+      "design.shank.free[1].mass", "inverted"));
+  EXPECT_TRUE(one_problem(
+      refused([&] { count_solutions(s, kTarget, {}, o); }, "count_solutions"),
+      "design.shank.free[1].mass", "inverted"));
+  o.tolerance = 0.0;
+  o.method = SearchMethod::grid;
+  EXPECT_TRUE(one_problem(refused([&] { search(sys_h_space(), kTarget, {}, o, {}); }, "search"),
+                          "search.tolerance", "> 0"));
+  // An objective that would read past its target.
+  EXPECT_TRUE(one_problem(refused(
+                              [&] {
+                                search(sys_h_space(), kTarget, {}, {},
+                                       {{ObjectiveKind::closest, {4.0, 0.2}}});
+                              },
+                              "search"),
+                          "objectives[0].closest", "8 numbers"));
+}
+
+// Five free masses on one link with method "grid" overran the enumeration's
+// per-link arrays of kMaxFreePerLink = 4 masses (AddressSanitizer:
+// stack-buffer-overflow in src/search/enumerate.cpp): refused at entry now.
+TEST(Regression, FiveFreeMassesOnALinkWithGridOverflowedTheEnumeration) {
+  DesignSpace s = sys_h_space();
+  s.thigh.free.clear();
+  for (int i = 0; i < 5; ++i)
+    s.thigh.free.push_back({"m1" + std::string(1, static_cast<char>('a' + i)), {0.0, 2.0},
+                            {0.0, 0.12}, PositionAnchor::previous});
+  SearchOptions o;
+  o.method = SearchMethod::grid;
+  o.position_step = 0.06;
+  o.mass_step = 2.0;
+  o.tolerance = 1.0;  // every tuple is near enough: the enumeration reaches the fifth mass
+  o.threads = 1;
+  const std::string why = "method \"grid\" needs 1 to 4 free masses on each link (got 5)";
+  EXPECT_TRUE(one_problem(refused([&] { search(s, kTarget, {}, o, {}); }, "search"),
+                          "design.thigh.free", why));
+  EXPECT_TRUE(one_problem(
+      refused([&] { plan_enumeration(s, kTarget, {}, o); }, "plan_enumeration"),
+      "design.thigh.free", why));
+  EXPECT_TRUE(one_problem(
+      refused([&] { count_solutions(s, kTarget, {}, o); }, "count_solutions"),
+      "design.thigh.free", why));
+  // Four are fine.
+  s.thigh.free.pop_back();
+  EXPECT_NO_THROW(search(s, kTarget, {}, o, {}));
+}
+
+TEST(EntryChecks, RefineReportsInvalidArgumentsAsAFailedSolve) {
+  const DesignVector sys_h{4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};
+  DesignSpace s = sys_h_space();
+  s.thigh.free[1].mass = {-1.0, 7.0};
+  RefineOptions o;
+  o.max_iterations = 0;
+  for (Solver solver : {Solver::nlopt_slsqp, Solver::ipopt}) {
+    RefineReport r;
+    EXPECT_NO_THROW(r = refine(s, kTarget, {}, {}, sys_h, solver, o));
+    EXPECT_EQ(r.status, RefineStatus::failed);
+    EXPECT_EQ(r.x, sys_h);
+    EXPECT_NE(r.message.find("invalid input: design.thigh.free[1].mass: lower end must be >= 0"),
+              std::string::npos)
+        << r.message;
+    EXPECT_NE(r.message.find("refine.max_iterations: must be >= 1; got 0"), std::string::npos)
+        << r.message;
+  }
+  const RefineReport r = refine(sys_h_space(), kTarget, {}, {ObjectiveKind::closest, {1.0}}, sys_h,
+                                Solver::nlopt_slsqp, {});
+  EXPECT_EQ(r.status, RefineStatus::failed);
+  EXPECT_NE(r.message.find("objective.closest: must be an array of 8 numbers"), std::string::npos)
+      << r.message;
 }
 
 }  // namespace

@@ -503,12 +503,22 @@ TEST(Simulate, AWarmWorkspaceDoesNotAllocate) {
   }
 }
 
+// The scenario's gravity is the one that counts: a system built for another
+// is refused at entry, naming both values.
 TEST(Simulate, GravityOfSystemAndScenarioMustAgree) {
   const SwingSystem sys = swing_system(test::sys_h(), 9.8, DynamicsPath::bodies);
   SimWorkspace ws;
   SimResult r;
-  simulate(sys, toe_off(), ws, r);  // the scenario says 9.81
-  EXPECT_EQ(r.status, SimStatus::invalid_initial_state);
+  try {
+    simulate(sys, toe_off(), ws, r);  // the scenario says 9.81
+    FAIL() << "a system built for 9.8 m/s^2 ran a 9.81 m/s^2 scenario";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u) << e.what();
+    EXPECT_EQ(e.source(), "simulate");
+    EXPECT_EQ(e.problems()[0].path, "scenario.gravity");
+    EXPECT_NE(e.problems()[0].reason.find("9.81"), std::string::npos) << e.what();
+    EXPECT_NE(e.problems()[0].reason.find("9.8 m/s^2"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

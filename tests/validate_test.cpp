@@ -1,6 +1,7 @@
 // The library's own checks of limbs, scenarios and verification options,
 // called from C++ without JSON: one case per rule, each naming the field path
-// and a fragment of the reason.
+// and a fragment of the reason; and simulate(), simulate_reference() and
+// verify_designs() refusing invalid arguments at entry.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "limbmatch/model/validate.hpp"
+#include "limbmatch/sim/simulate.hpp"
 #include "limbmatch/sim/validate.hpp"
 #include "limbmatch/verify/validate.hpp"
 #include "limbmatch/verify/verify.hpp"
@@ -248,6 +250,84 @@ TEST(ValidateVerifyOptions, OneCasePerRule) {
   v = o;
   v.threads = -2;
   EXPECT_TRUE(one_problem(validate(v), "threads", "must be >= 0 (0 = all cores); got -2"));
+}
+
+// ---- Entry checks
+
+// The problems an InputError carries, or a failure if none was thrown.
+template <class F>
+std::vector<InputProblem> refused(F call, const std::string& source) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), source) << e.what();
+    return e.problems();
+  }
+  ADD_FAILURE() << source << " accepted invalid input";
+  return {};
+}
+
+TEST(EntryChecks, SimulateRefusesAnInvalidScenarioOrLimb) {
+  Scenario sc = toe_off();
+  sc.duration = -1.0;
+  EXPECT_TRUE(one_problem(refused([&] { simulate(test::sys_h(), sc, DynamicsPath::bodies); },
+                                  "simulate"),
+                          "scenario.duration", "must be > 0 s; got -1"));
+  const SwingSystem sys = swing_system(test::sys_h(), sc.gravity, DynamicsPath::coefficients);
+  SimWorkspace ws;
+  SimResult r;
+  EXPECT_TRUE(one_problem(refused([&] { simulate(sys, sc, ws, r); }, "simulate"),
+                          "scenario.duration", "> 0 s"));
+  Limb bad = test::sys_h();
+  bad.shank.length = 0.0;
+  EXPECT_TRUE(one_problem(refused([&] { simulate(bad, toe_off(), DynamicsPath::bodies); },
+                                  "simulate"),
+                          "limb.shank.length", "> 0 m"));
+  // A start hyperextended with the lock on is bad input, not a status.
+  sc = toe_off();
+  sc.initial.knee = -0.2;
+  EXPECT_TRUE(one_problem(refused([&] { simulate(sys, sc, ws, r); }, "simulate"),
+                          "scenario.initial.knee", ">= 0 rad"));
+}
+
+TEST(EntryChecks, SimulateRefusesASystemWhoseModelsDisagreeOnGravity) {
+  SwingSystem sys = swing_system(test::sys_h(), 9.81, DynamicsPath::bodies);
+  sys.body_model.gravity = 1.62;
+  SimWorkspace ws;
+  SimResult r;
+  const auto ps = refused([&] { simulate(sys, toe_off(), ws, r); }, "simulate");
+  EXPECT_TRUE(one_problem(ps, "system", "9.81 m/s^2 (coefficients) and 1.62 m/s^2 (bodies)"));
+}
+
+TEST(EntryChecks, VerificationRefusesInvalidArguments) {
+  VerifyOptions o;
+  o.scenarios = default_verify_scenarios();
+  const auto runs = simulate_reference(test::sys_h(), o);
+  ASSERT_EQ(runs.size(), 2u);
+  const std::vector<Limb> designs{test::sys_h()};
+  EXPECT_TRUE(one_problem(
+      refused([&] { verify_designs(designs, {runs[0]}, MatchLevel::kinematic, o); },
+              "verify_designs"),
+      "reference_runs", "one run per scenario (2); got 1"));
+  std::vector<Limb> bad = {test::sys_h(), test::sys_h()};
+  bad[1].thigh.masses[0].mass = kNaN;
+  EXPECT_TRUE(one_problem(
+      refused([&] { verify_designs(bad, runs, MatchLevel::kinematic, o); }, "verify_designs"),
+      "designs[1].thigh.masses[0].mass", "finite"));
+  VerifyOptions v = o;
+  v.thresholds.angle = 0.0;
+  EXPECT_TRUE(one_problem(
+      refused([&] { verify_designs(designs, runs, MatchLevel::kinematic, v); }, "verify_designs"),
+      "verify.thresholds.angle", "> 0"));
+  v = o;
+  v.scenarios[0].max_step = 0.0;
+  EXPECT_TRUE(one_problem(refused([&] { simulate_reference(test::sys_h(), v); },
+                                  "simulate_reference"),
+                          "verify.scenarios[0].max_step", "> 0 s"));
+  Limb ref = test::sys_h();
+  ref.thigh.length = kNaN;
+  EXPECT_TRUE(one_problem(refused([&] { simulate_reference(ref, o); }, "simulate_reference"),
+                          "reference.thigh.length", "finite"));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
+#include "limbmatch/search/validate.hpp"
 #include "enumerate.hpp"
 
 namespace limbmatch {
@@ -55,6 +56,7 @@ CountResult count_solutions(const EnumerationPlan& plan) {
 
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
                             const MatchSpec& match, const SearchOptions& options) {
+  throw_if_any("count_solutions", validate_search(space, match, options));
   // The exact-interval rules need no rows: the plan counts them as it builds
   // them. The pair rules visit the rows.
   const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;

@@ -10,6 +10,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "limbmatch/search/validate.hpp"
+
 namespace limbmatch {
 
 GridAxis grid_axis(Range r, double step) {
@@ -18,7 +20,9 @@ GridAxis grid_axis(Range r, double step) {
   a.step = step;
   if (!(r.hi >= r.lo) || !(step > 0.0)) return a;
   // The 1e-9 keeps an upper end that lies on the grid (0.4 / 0.05 = 7.999...).
-  a.count = static_cast<std::size_t>(std::floor(r.width() / step + 1e-9)) + 1;
+  // A count beyond size_t saturates instead of overflowing the conversion.
+  const double n = std::floor(r.width() / step + 1e-9);
+  a.count = n < 1e19 ? static_cast<std::size_t>(n) + 1 : SIZE_MAX;
   return a;
 }
 
@@ -699,6 +703,7 @@ std::uint64_t link_grid_size(const DesignLink& link, const MatchSpec& match,
 EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& target,
                                  const MatchSpec& match, const SearchOptions& options,
                                  bool keep_rows, const ProgressCallback* progress) {
+  throw_if_any("plan_enumeration", validate_search(space, match, options));
   EnumerationPlan plan;
   plan.space = space;
   plan.target = target;

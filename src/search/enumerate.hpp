@@ -92,8 +92,8 @@ struct EnumerationPlan {
                                      // candidate) pairs whose M2 lies in the row's interval
 };
 
-// Builds the plan. Precondition: the space was validated for the method and
-// level (search_json.hpp reports what is not supported). Without `keep_rows`
+// Builds the plan. Throws InputError ("plan_enumeration") for arguments that
+// break validate_search (search/validate.hpp). Without `keep_rows`
 // (eliminate, kinematic or full level) nothing per row is kept: the rows are
 // counted as they are built (shank_rows, thigh_rows, m2_pairs), which keeps
 // memory to the shank candidates' masses however fine the grid.

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "limbmatch/core/format.hpp"
+#include "limbmatch/search/validate.hpp"
 #include "refine_backends.hpp"
 
 namespace limbmatch {
@@ -83,16 +84,12 @@ RefineReport refine(const DesignSpace& space, const Coefficients& target, const 
   r.solver = solver;
   r.start = start;
   r.x = start;
+  // Invalid arguments are a failed status too (the no-throw contract).
+  if (const auto problems = validate_refine(space, match, objective, options); !problems.empty()) {
+    r.message = "invalid input: " + problems_text(problems);
+    return r;
+  }
   const DesignProblem problem = make_design_problem(space, target, match, objective);
-  if (objective.kind == ObjectiveKind::closest && objective.target.size() != 2 * problem.free_count) {
-    r.message = "closest: the target design has " + std::to_string(objective.target.size()) +
-                " variables, the design space " + std::to_string(2 * problem.free_count);
-    return r;
-  }
-  if (options.max_iterations < 1 || options.max_evaluations_derivative_free < 1) {
-    r.message = "iteration and evaluation limits must be at least 1";
-    return r;
-  }
   std::vector<double> x0;
   if (std::string why = prepare_start(problem, start, target, space, x0); !why.empty()) {
     r.message = why;

@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "limbmatch/search/count.hpp"
+#include "limbmatch/search/validate.hpp"
 #include "enumerate.hpp"
 
 namespace limbmatch {
@@ -237,6 +238,7 @@ void keep(const Context& ctx, const SolutionView& v, Keeper& k, DesignVector& x)
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
                      ProgressCallback* progress) {
+  throw_if_any("search", validate_search(space, match, options, objectives));
   const auto t0 = std::chrono::steady_clock::now();
   SearchSummary out;
   out.level = match.level;

@@ -15,6 +15,9 @@
 #include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 
+#include "limbmatch/core/format.hpp"
+#include "limbmatch/model/validate.hpp"
+#include "limbmatch/sim/validate.hpp"
 #include "dop853.hpp"
 
 namespace limbmatch {
@@ -52,7 +55,7 @@ std::string_view to_string(SimStatus status) {
 }
 
 SwingSystem swing_system(const Limb& limb, double gravity, DynamicsPath path) {
-  return {path, swing_model(limb, gravity), body_model(limb, gravity), gravity};
+  return {path, swing_model(limb, gravity), body_model(limb, gravity)};
 }
 
 SwingState initial_state(const InitialState& init) {
@@ -482,13 +485,8 @@ void Driver<Dense>::run() {
   buf_.g1.resize(static_cast<std::size_t>(guard_count()));
   buf_.gd1.resize(static_cast<std::size_t>(guard_count()));
 
-  if (sys_.gravity != sc_.gravity) {
-    stop(SimStatus::invalid_initial_state,
-         "the swing system was built for another gravity than the scenario's");
-  }
-  if (sc_.knee_lock && s0.knee() < 0.0) {
-    stop(SimStatus::invalid_initial_state, "the knee starts hyperextended with the lock on");
-  }
+  // (A hyperextended start with the lock on, or another gravity than the
+  // system's, was refused at entry.)
   for (std::size_t i = 0; i < sc_.surfaces.size() && !stopped_; ++i)
     if (surface_gap(sc_.surfaces[i], foot_position(sys_.coefficient_model, q_of(x_))) < 0.0)
       stop(SimStatus::invalid_initial_state,
@@ -573,9 +571,32 @@ void Driver<Dense>::run() {
   res_.final_locked = locked_;
 }
 
+// Refuses a scenario that breaks its rules, or whose gravity is not the one
+// the system's models were built with (the scenario's is the truth). A few
+// comparisons and no allocation when all is well: this runs on every call.
+void check_inputs(const SwingSystem& system, const Scenario& sc) {
+  const std::vector<InputProblem> scenario = validate(sc);
+  const double gc = system.coefficient_model.gravity, gb = system.body_model.gravity;
+  if (scenario.empty() && gc == sc.gravity && gb == sc.gravity) return;
+  std::vector<InputProblem> problems;
+  append_problems(problems, "scenario", scenario);
+  if (gc != gb)
+    problems.push_back({"system", "its models were built for different gravities, " +
+                                      format_number(gc) + " m/s^2 (coefficients) and " +
+                                      format_number(gb) + " m/s^2 (bodies); build it with "
+                                      "swing_system()"});
+  else if (gc != sc.gravity && std::isfinite(sc.gravity))
+    problems.push_back({"scenario.gravity",
+                        "is " + format_number(sc.gravity) +
+                            " m/s^2, but the swing system was built for " + format_number(gc) +
+                            " m/s^2; build it with swing_system(limb, scenario.gravity, path)"});
+  throw InputError("simulate", std::move(problems));
+}
+
 }  // namespace
 
 void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result) {
+  check_inputs(system, sc);
   result.status = SimStatus::completed;
   result.message.clear();
   result.samples.clear();
@@ -608,6 +629,10 @@ void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, S
 }
 
 SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path) {
+  std::vector<InputProblem> problems;
+  append_problems(problems, "limb", validate_numbers(limb));
+  append_problems(problems, "scenario", validate(sc));
+  throw_if_any("simulate", problems);
   const SwingSystem system = swing_system(limb, sc.gravity, path);
   SimWorkspace ws;
   SimResult result;

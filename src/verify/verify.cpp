@@ -10,6 +10,9 @@
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "limbmatch/model/validate.hpp"
+#include "limbmatch/verify/validate.hpp"
+
 namespace limbmatch {
 
 namespace {
@@ -34,6 +37,10 @@ std::vector<Scenario> default_verify_scenarios() {
 }
 
 std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options) {
+  std::vector<InputProblem> problems;
+  append_problems(problems, "reference", validate_numbers(reference));
+  append_problems(problems, "verify", validate(options));
+  throw_if_any("simulate_reference", problems);
   std::vector<SimResult> runs;
   for (const Scenario& sc : options.scenarios) runs.push_back(simulate(reference, sc, options.path));
   return runs;
@@ -104,6 +111,17 @@ Verification judge(const std::vector<ScenarioComparison>& scenarios, MatchLevel 
 std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
                                          const std::vector<SimResult>& reference_runs,
                                          MatchLevel level, const VerifyOptions& options) {
+  // Checked once here: the simulations below then only repeat simulate()'s
+  // few comparisons on each scenario.
+  std::vector<InputProblem> problems;
+  append_problems(problems, "verify", validate(options));
+  if (reference_runs.size() != options.scenarios.size())
+    problems.push_back({"reference_runs", "must hold one run per scenario (" +
+                                              std::to_string(options.scenarios.size()) +
+                                              "); got " + std::to_string(reference_runs.size())});
+  for (std::size_t i = 0; i < designs.size(); ++i)
+    append_problems(problems, index_path("designs", i), validate_numbers(designs[i]));
+  throw_if_any("verify_designs", problems);
   std::vector<Verification> out(designs.size());
   struct Worker {
     SimWorkspace workspace;

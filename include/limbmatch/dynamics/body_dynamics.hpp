@@ -28,7 +28,7 @@ struct BodyModel {
   std::vector<Body> bodies;
   double l1 = 0.0;        // thigh length [m], > 0
   double l2 = 0.0;        // shank length [m], > 0
-  double gravity = 9.81;  // [m/s^2], >= 0
+  double gravity = 9.81;  // [m/s^2], >= 0 (simulated: the scenario's, simulate() checks)
 };
 
 BodyModel body_model(const Limb& limb, double gravity = 9.81);

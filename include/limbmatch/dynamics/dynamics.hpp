@@ -25,7 +25,7 @@ struct SwingModel {
   Coefficients coeffs;
   double l1 = 0.0;       // thigh length [m], > 0
   double l2 = 0.0;       // shank length [m], > 0
-  double gravity = 9.81; // [m/s^2], >= 0
+  double gravity = 9.81; // [m/s^2], >= 0 (simulated: the scenario's, simulate() checks)
 };
 
 SwingModel swing_model(const Limb& limb, double gravity = 9.81);

@@ -27,6 +27,8 @@ struct CountResult {
   bool by_intervals = false;     // counted by interval ends rather than by pairs
 };
 
+// Throws InputError ("count_solutions") for arguments that break
+// validate_search (search/validate.hpp).
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
                             const MatchSpec& match, const SearchOptions& options);
 

@@ -68,7 +68,8 @@ struct RefineReport {
 // Refines one start with one solver. Never throws for numerical trouble: a
 // start of the wrong size or outside the bounds (beyond kTieTolerance), link
 // lengths that cannot match the target, and every backend failure come back
-// as a status with a message.
+// as a status with a message; so do arguments that break validate_refine
+// (search/validate.hpp): `failed`, "invalid input: " and the problems.
 RefineReport refine(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                     const Objective& objective, const DesignVector& start, Solver solver,
                     const RefineOptions& options);

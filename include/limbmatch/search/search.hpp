@@ -54,7 +54,9 @@ std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
                           const SearchOptions& options);
 
 // Enumerates the design space. The result does not depend on the thread
-// count. The space must have been validated (search_json.hpp).
+// count. Throws InputError ("search", paths `design.thigh.free`,
+// `search.position_step`, `objectives[1].closest`, ...) for arguments that
+// break validate_search (search/validate.hpp).
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
                      ProgressCallback* progress = nullptr);

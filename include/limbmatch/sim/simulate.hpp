@@ -32,13 +32,15 @@ enum class DynamicsPath {
 std::string_view to_string(DynamicsPath path);
 
 // A limb prepared for simulation on one path (immutable while simulating).
+// Its models carry the gravity they were built for; the scenario's gravity is
+// the one that counts, and simulate() refuses a system built for another.
 struct SwingSystem {
   DynamicsPath path = DynamicsPath::bodies;
   SwingModel coefficient_model;  // used on the coefficient path (and for l1, l2)
   BodyModel body_model;          // used on the body path
-  double gravity = 9.81;         // [m/s^2]
 };
 
+// Both models of a (valid, model/validate.hpp) limb, for a scenario's gravity.
 SwingSystem swing_system(const Limb& limb, double gravity, DynamicsPath path);
 
 // The state in absolute coordinates.
@@ -83,7 +85,7 @@ enum class SimStatus {
   event_cap,           // max_events reached: chattering or a cascade of impacts
   resting_contact,     // the foot stays pressed against a surface (sliding is not modelled)
   step_failure,        // the integrator failed (non-finite state or no acceptable step)
-  invalid_initial_state,  // the foot starts inside a surface, or the knee hyperextended
+  invalid_initial_state,  // the foot starts inside a surface
 };
 std::string_view to_string(SimStatus status);
 
@@ -110,11 +112,15 @@ struct SimWorkspace {
   std::unique_ptr<SimBuffers> buffers;
 };
 
-// The prepared form: `system` must have been built with sc.gravity. `result`
-// is overwritten (its vectors keep their capacity).
+// The prepared form. `result` is overwritten (its vectors keep their
+// capacity). Throws InputError ("simulate", paths `scenario.duration`, ...)
+// for a scenario that breaks its rules (sim/validate.hpp) or a system built
+// for another gravity than the scenario's; checking costs a few comparisons.
 void simulate(const SwingSystem& system, const Scenario& sc, SimWorkspace& ws, SimResult& result);
 
-// One-off convenience.
+// One-off convenience; throws InputError for a limb the equations cannot
+// take (`limb.thigh.length`, validate_numbers in model/validate.hpp) or an
+// invalid scenario (`scenario...`).
 SimResult simulate(const Limb& limb, const Scenario& sc, DynamicsPath path);
 
 // Initial absolute state of a scenario.

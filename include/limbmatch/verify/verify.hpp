@@ -64,11 +64,16 @@ struct Verification {
 };
 
 // Simulations of the reference, one per scenario (shared read-only by the
-// workers).
+// workers). Throws InputError ("simulate_reference") for a reference the
+// equations cannot take (`reference...`, validate_numbers) or invalid options
+// (`verify.scenarios[0]...`, verify/validate.hpp).
 std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options);
 
 // Verifies every design in parallel (TBB, one workspace per worker, results
-// stored by index: identical for any thread count).
+// stored by index: identical for any thread count). Throws InputError
+// ("verify_designs") for invalid options (`verify...`), a design the
+// equations cannot take (`designs[3].thigh...`, validate_numbers) or not one
+// reference run per scenario.
 std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
                                          const std::vector<SimResult>& reference_runs,
                                          MatchLevel level, const VerifyOptions& options);
