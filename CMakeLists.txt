@@ -22,6 +22,15 @@ find_package(PkgConfig REQUIRED)
 # Ipopt 3.11 ships no CMake config; its headers need HAVE_CSTDDEF.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
+# Sanitizers on every target of the project, e.g. -DLIMBMATCH_SANITIZE=address,undefined
+# in a separate build directory; a finding aborts the program, so a test fails.
+set(LIMBMATCH_SANITIZE "" CACHE STRING "Sanitizers for every target (address,undefined,...)")
+if(LIMBMATCH_SANITIZE)
+  add_compile_options(-fsanitize=${LIMBMATCH_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${LIMBMATCH_SANITIZE})
+endif()
+
 # Warnings for project code only (dependencies are included as SYSTEM).
 set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)
 
