@@ -50,6 +50,15 @@ message(STATUS "limbmatch: Ipopt backend ${LIMBMATCH_HAVE_IPOPT}")
 # Where the module goes, in the build tree and below the install prefix.
 set(LIMBMATCH_IPOPT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/limbmatch)
 
+# Sanitizers on every target of the project, e.g. -DLIMBMATCH_SANITIZE=address,undefined
+# in a separate build directory; a finding aborts the program, so a test fails.
+set(LIMBMATCH_SANITIZE "" CACHE STRING "Sanitizers for every target (address,undefined,...)")
+if(LIMBMATCH_SANITIZE)
+  add_compile_options(-fsanitize=${LIMBMATCH_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${LIMBMATCH_SANITIZE})
+endif()
+
 # Warnings for project code only (dependencies are included as SYSTEM).
 set(LIMBMATCH_WARNINGS "")
 if(LIMBMATCH_ENABLE_WARNINGS)

@@ -3,11 +3,11 @@
 # names (and theirs).
 
 limbmatch_layer(core
-  SOURCES core/format.cpp core/threads.cpp
+  SOURCES core/format.cpp core/threads.cpp core/input_error.cpp core/checks.cpp
   PRIVATE TBB::tbb)
 
 limbmatch_layer(model
-  SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp
+  SOURCES model/limb.cpp model/coefficients.cpp model/anthropometry.cpp model/validate.cpp
   LAYERS core)
 
 limbmatch_layer(dynamics
@@ -16,12 +16,12 @@ limbmatch_layer(dynamics
   PUBLIC Eigen3::Eigen)
 
 limbmatch_layer(sim
-  SOURCES sim/scenario.cpp sim/simulate.cpp sim/impact.cpp sim/stop_rules.cpp
+  SOURCES sim/scenario.cpp sim/simulate.cpp sim/impact.cpp sim/stop_rules.cpp sim/validate.cpp
   LAYERS dynamics
   PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 
 limbmatch_layer(search
-  SOURCES search/design_space.cpp search/enumerate.cpp search/count.cpp search/search.cpp
+  SOURCES search/design_space.cpp search/validate.cpp search/enumerate.cpp search/count.cpp search/search.cpp
           search/enumerate_grid.cpp search/enumerate_eliminate.cpp search/enumerate_positions.cpp
           search/link_algebra.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
@@ -31,13 +31,13 @@ limbmatch_layer(search
 include(${PROJECT_SOURCE_DIR}/cmake/ipopt_module.cmake)
 
 limbmatch_layer(verify
-  SOURCES verify/verify.cpp
+  SOURCES verify/verify.cpp verify/validate.cpp
   LAYERS sim
   PRIVATE TBB::tbb)
 
 limbmatch_layer(io
   SOURCES io/json_input.cpp io/limb_json.cpp io/scenario_json.cpp io/search_json.cpp io/job.cpp
-          io/output_files.cpp io/json_writer.cpp io/simulation_json.cpp
+          io/output_files.cpp io/json_writer.cpp io/simulation_json.cpp io/design_json.cpp
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 

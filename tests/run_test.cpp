@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "limbmatch/app/results.hpp"
+#include "limbmatch/io/design_json.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "limbmatch/io/design_json.hpp"
 #include "limbmatch/core/version.hpp"
 #include "limbmatch/io/json_writer.hpp"
 #include "limbmatch/io/output_files.hpp"

@@ -9,6 +9,7 @@
 
 #include "limbmatch/core/threads.hpp"
 
+#include "limbmatch/search/validate.hpp"
 #include "enumerate.hpp"
 
 namespace limbmatch {
@@ -61,6 +62,7 @@ CountResult count_solutions(const EnumerationPlan& plan, const Cancellation* can
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
                             const MatchSpec& match, const SearchOptions& options,
                             const Cancellation* cancel) {
+  throw_if_any("count_solutions", validate_search(space, match, options));
   // The exact-interval rules need no rows: the plan counts them as it builds
   // them. The pair rules visit the rows.
   const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;

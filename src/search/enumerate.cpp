@@ -9,6 +9,8 @@
 #include "enumerate_methods.hpp"
 #include "link_algebra.hpp"
 
+#include "limbmatch/search/validate.hpp"
+
 namespace limbmatch {
 
 using namespace detail;  // the tuple loops, the per-link algebra and the methods
@@ -19,7 +21,9 @@ GridAxis grid_axis(Range r, double step) {
   a.step = step;
   if (!(r.hi >= r.lo) || !(step > 0.0)) return a;
   // The 1e-9 keeps an upper end that lies on the grid (0.4 / 0.05 = 7.999...).
-  a.count = static_cast<std::size_t>(std::floor(r.width() / step + 1e-9)) + 1;
+  // A count beyond size_t saturates instead of overflowing the conversion.
+  const double n = std::floor(r.width() / step + 1e-9);
+  a.count = n < 1e19 ? static_cast<std::size_t>(n) + 1 : SIZE_MAX;
   return a;
 }
 
@@ -80,6 +84,7 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
                                  const MatchSpec& match, const SearchOptions& options,
                                  bool keep_rows, const ProgressCallback* progress,
                                  const Cancellation* cancel) {
+  throw_if_any("plan_enumeration", validate_search(space, match, options));
   EnumerationPlan plan;
   plan.space = space;
   plan.target = target;

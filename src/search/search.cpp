@@ -15,6 +15,7 @@
 
 #include "limbmatch/core/threads.hpp"
 #include "limbmatch/search/count.hpp"
+#include "limbmatch/search/validate.hpp"
 #include "enumerate.hpp"
 
 namespace limbmatch {
@@ -238,6 +239,7 @@ void keep(const Context& ctx, const SolutionView& v, Keeper& k, DesignVector& x)
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
                      ProgressCallback* progress, const Cancellation* cancel) {
+  throw_if_any("search", validate_search(space, match, options, objectives));
   const auto t0 = std::chrono::steady_clock::now();
   SearchSummary out;
   out.level = match.level;

@@ -31,6 +31,8 @@ struct CountResult {
 
 // On options.threads worker threads (0 = all cores, threads.hpp); stops
 // promptly once `cancel` is requested (then `cancelled` is set).
+// Throws InputError ("count_solutions") for arguments that break
+// validate_search (search/validate.hpp).
 CountResult count_solutions(const DesignSpace& space, const Coefficients& target,
                             const MatchSpec& match, const SearchOptions& options,
                             const Cancellation* cancel = nullptr);

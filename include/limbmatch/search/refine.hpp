@@ -84,9 +84,10 @@ struct RefineReport {
 // start of the wrong size or outside the bounds (beyond kTieTolerance), link
 // lengths that cannot match the target, an unavailable solver (`failed`, with
 // solver_availability's reason) and every backend failure come back as a
-// status with a message. `cancel` is polled in every objective evaluation
-// (NLopt) or iteration (Ipopt): a request stops the solve there, status
-// `cancelled`.
+// status with a message; so do arguments that break validate_refine
+// (search/validate.hpp): `failed`, "invalid input: " and the problems.
+// `cancel` is polled in every objective evaluation (NLopt) or iteration
+// (Ipopt): a request stops the solve there, status `cancelled`.
 RefineReport refine(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                     const Objective& objective, const DesignVector& start, Solver solver,
                     const RefineOptions& options, const Cancellation* cancel = nullptr);

@@ -57,8 +57,10 @@ std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
                           const SearchOptions& options);
 
 // Enumerates the design space on options.threads worker threads (0 = all
-// cores, threads.hpp). The result does not depend on the thread count. The
-// space must have been validated (search_json.hpp). `progress` (may be null)
+// cores, threads.hpp). The result does not depend on the thread count.
+// Throws InputError ("search", paths `design.thigh.free`,
+// `search.position_step`, `objectives[1].closest`, ...) for arguments that
+// break validate_search (search/validate.hpp). `progress` (may be null)
 // hears the fraction done; once `cancel` is requested the search returns
 // within a few milliseconds of work, its summary marked `cancelled`.
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,

@@ -62,15 +62,21 @@ struct Verification {
 };
 
 // Simulations of the reference, one per scenario (shared read-only by the
-// workers). A cancelled one has status SimStatus::cancelled.
+// workers). A cancelled one has status SimStatus::cancelled. Throws
+// InputError ("simulate_reference") for a reference the equations cannot
+// take (`reference...`, validate_numbers) or invalid options
+// (`verify.scenarios[0]...`, verify/validate.hpp).
 std::vector<SimResult> simulate_reference(const Limb& reference, const VerifyOptions& options,
                                           const Cancellation* cancel = nullptr);
 
 // Verifies every design in parallel (TBB, one workspace per worker, results
-// stored by index: identical for any thread count). `cancel` is polled before
-// each design and inside each simulation: once it is requested the designs
-// not done are not verified (their reason says so) and the call returns
-// within a few milliseconds.
+// stored by index: identical for any thread count). Throws InputError
+// ("verify_designs") for invalid options (`verify...`), a design the
+// equations cannot take (`designs[3].thigh...`, validate_numbers) or not one
+// reference run per scenario. `cancel` is polled before each design and
+// inside each simulation: once it is requested the designs not done are not
+// verified (their reason says so) and the call returns within a few
+// milliseconds.
 std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
                                          const std::vector<SimResult>& reference_runs,
                                          MatchLevel level, const VerifyOptions& options,
