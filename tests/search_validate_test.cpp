@@ -20,21 +20,11 @@
 namespace limbmatch {
 namespace {
 
+using test::one_problem;
+using test::text;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string text(const std::vector<InputProblem>& ps) {
-  std::string s;
-  for (const auto& p : ps) s += p.path + ": " + p.reason + "\n";
-  return s;
-}
-
-::testing::AssertionResult one_problem(const std::vector<InputProblem>& ps, const std::string& path,
-                                       const std::string& words) {
-  if (ps.size() == 1 && ps[0].path == path && ps[0].reason.find(words) != std::string::npos)
-    return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "expected one problem at " << path << " with \""
-                                       << words << "\", got:\n" << text(ps);
-}
 
 // Paper 2's Sys H design space (problems/sys_h_kinematic.json), built in C++.
 DesignSpace sys_h_space() {

@@ -124,3 +124,25 @@ inline Scenario toe_off_scenario() {
 }
 
 }  // namespace limbmatch::test
+
+#include "limbmatch/core/input_error.hpp"
+
+namespace limbmatch::test {
+
+// Problems one per line, for failure messages.
+inline std::string text(const std::vector<InputProblem>& ps) {
+  std::string s;
+  for (const auto& p : ps) s += p.path + ": " + p.reason + "\n";
+  return s;
+}
+
+// Exactly one problem, at `path`, whose reason holds `words`.
+inline ::testing::AssertionResult one_problem(const std::vector<InputProblem>& ps,
+                                              const std::string& path, const std::string& words) {
+  if (ps.size() == 1 && ps[0].path == path && ps[0].reason.find(words) != std::string::npos)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "expected one problem at " << path << " with \""
+                                       << words << "\", got:\n" << text(ps);
+}
+
+}  // namespace limbmatch::test
