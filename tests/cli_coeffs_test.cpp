@@ -105,6 +105,14 @@ INSTANTIATE_TEST_SUITE_P(
                 R"({"thigh": {"length": 0.5, "segments": [{"mass": 10, "com": 0.2, "inertia_com": 0.1, "inertia_proximal": 0.5}]}, )" SHANK "}",
                 "thigh.segments[0]: give exactly one of inertia_com and inertia_proximal"},
         BadLimb{"not_json", R"({"thigh": )", "not valid JSON"},
+        // Once exit 1 with the parser's raw message and no path.
+        BadLimb{"number_past_a_double",
+                R"({"thigh": {"length": 0.6, "masses": [{"mass": 1e309, "position": 0.2}]}, )" SHANK "}",
+                "thigh.masses[0].mass: is a number beyond a double's range"},
+        // Once silently the last value.
+        BadLimb{"duplicate_key",
+                R"({"thigh": {"length": 0.6, "length": 0.7, "masses": [{"mass": 1, "position": 0.2}]}, )" SHANK "}",
+                "thigh.length: is given twice in one object"},
         BadLimb{"massless_shank",
                 R"({"thigh": {"length": 0.6, "masses": [{"mass": 4, "position": 0.2}]}, "shank": {"length": 0.5}})",
                 "shank: carries no mass"}),
@@ -118,6 +126,28 @@ TEST(Cli, ReportsEveryProblemAtOnce) {
   EXPECT_EQ(r.exit_code, 2);
   for (const char* path : {"thigh.length", "thigh.masses[0].mass", "shank.masses[0].mass", "extra"})
     EXPECT_NE(r.err.find(path), std::string::npos) << path << " in " << r.err;
+}
+
+// Once read forever.
+TEST(Cli, CoeffsOfDevZeroIsRefusedAtOnce) {
+  const auto r = run_cli("coeffs /dev/zero");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("/dev/zero: is not a regular file"), std::string::npos) << r.err;
+}
+
+// Once `--gravity nan` exited 0 printing nulls, and `--gravity 0` was refused
+// with a 300-digit range.
+TEST(Cli, ModesGravityMustBeFiniteAndPositive) {
+  for (const char* g : {"nan", "inf", "0", "-1"}) {
+    const auto r = run_cli("modes " + source_path("problems/sys_h.json") + " --gravity " + g);
+    EXPECT_EQ(r.exit_code, 2) << g;
+    EXPECT_EQ(r.out, "") << g;
+    EXPECT_NE(r.err.find("--gravity: must be a finite number > 0 m/s^2; got " + std::string(g)),
+              std::string::npos)
+        << r.err;
+    EXPECT_LT(r.err.size(), 200u) << r.err;
+  }
 }
 
 TEST(Cli, MissingFileAndBadArguments) {

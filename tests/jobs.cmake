@@ -9,3 +9,5 @@ limbmatch_test(json_writer_test)
 limbmatch_test(cancellation_test)
 # The one pipeline (run_job) and its documents.
 limbmatch_test(run_test)
+# Reading JSON under the input limits.
+limbmatch_test(json_input_test)

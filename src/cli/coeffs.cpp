@@ -1,6 +1,8 @@
 // `limbmatch coeffs FILE` and `limbmatch modes FILE`: a limb's coefficients
 // and its small-oscillation normal modes.
+#include <cmath>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "limbmatch/model/coefficients.hpp"
@@ -48,7 +50,20 @@ void add_modes(CLI::App& app, Action& action) {
   cmd->add_option("FILE", *file, "limb file, or a design job (its reference limb)")->required();
   cmd->add_option("--gravity", *gravity, "gravitational acceleration [m/s^2]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double g = 0.0;
+            try {
+              g = std::stod(text);
+            } catch (const std::exception&) {
+              return std::string("must be a number; got ") + text;
+            }
+            // A finite, positive g: the modes are sqrt(g x stiffness / inertia).
+            return std::isfinite(g) && g > 0.0
+                       ? std::string()
+                       : "must be a finite number > 0 m/s^2; got " + text;
+          },
+          "G > 0", "finite positive gravity"));
   cmd->callback([&action, file, gravity] {
     action = [file, gravity] {
       const Limb limb = load_limb_file(*file);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -255,16 +257,97 @@ void ObjectReader::finish() {
   }
 }
 
+namespace {
+
+// Where the parser is in the document, for the problems it finds: one frame
+// per open object (its current key) or array (its current index).
+class PathTracker {
+ public:
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) p = f.object ? join_path(p, f.key) : index_path(p, f.index);
+    return p;
+  }
+  std::size_t depth() const { return frames_.size(); }
+
+  // The parser's callback: keeps the path, refuses duplicate keys and deep
+  // nesting by throwing the problem (the parse stops there).
+  bool operator()(int, Json::parse_event_t event, const Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+      case Json::parse_event_t::array_start:
+        if (frames_.size() >= kMaxJsonDepth)
+          throw InputProblem{path(), "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                         " levels of objects and arrays"};
+        frames_.push_back({event == Json::parse_event_t::object_start, {}, 0, {}});
+        break;
+      case Json::parse_event_t::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (std::find(f.keys.begin(), f.keys.end(), f.key) != f.keys.end())
+          throw InputProblem{path(), "is given twice in one object"};
+        f.keys.push_back(f.key);
+        break;
+      }
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        frames_.pop_back();
+        next();
+        break;
+      case Json::parse_event_t::value:
+        next();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    std::string key;
+    std::size_t index = 0;
+    std::vector<std::string> keys;  // seen so far (objects here are small)
+  };
+  void next() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+Json parse_json_text(std::string_view text, const std::string& source) {
+  PathTracker tracker;
+  try {
+    return Json::parse(text.begin(), text.end(), std::ref(tracker));
+  } catch (const InputProblem& p) {
+    throw InputError(source, {p});
+  } catch (const Json::out_of_range&) {
+    // The one range error of parsing: a number that overflows a double.
+    throw InputError(source, {{tracker.path(), "is a number beyond a double's range (about "
+                                               "1.8e308); got a larger one"}});
+  } catch (const Json::parse_error& e) {
+    throw InputError(source, {{"", std::string("not valid JSON: ") + e.what()}});
+  }
+}
+
 Json load_json_file(const std::string& filename) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(filename, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw InputError(filename, {{"", "cannot open the file"}});
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(filename, {{"", "is not a regular file (a device or a pipe is not read)"}});
+  const auto size = std::filesystem::file_size(filename, ec);
+  if (!ec && size > kMaxJsonBytes)
+    throw InputError(filename, {{"", "is " + std::to_string(size) + " bytes, more than the " +
+                                         std::to_string(kMaxJsonBytes) +
+                                         " a limbmatch document may be"}});
   std::ifstream in(filename, std::ios::binary);
   if (!in) throw InputError(filename, {{"", "cannot open the file"}});
   std::stringstream buffer;
   buffer << in.rdbuf();
-  try {
-    return Json::parse(buffer.str());
-  } catch (const Json::parse_error& e) {
-    throw InputError(filename, {{"", std::string("not valid JSON: ") + e.what()}});
-  }
+  return parse_json_text(buffer.str(), filename);
 }
 
 }  // namespace limbmatch

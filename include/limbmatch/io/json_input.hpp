@@ -124,8 +124,19 @@ class ObjectReader {
   std::vector<std::string> known_;
 };
 
+// What a JSON document may be (README "Input limits"): a file larger than
+// kMaxJsonBytes, or not a regular file (a device, a pipe that never ends),
+// is refused before it is read; objects and arrays nested deeper than
+// kMaxJsonDepth, a key given twice in one object, and a number beyond a
+// double's range are refused while it is parsed, each at its JSON path.
+inline constexpr std::size_t kMaxJsonBytes = std::size_t{64} << 20;  // 64 MiB
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+// Parses JSON text under those limits; throws InputError naming `source`.
+Json parse_json_text(std::string_view text, const std::string& source);
+
 // Parses a file as JSON; throws InputError (naming the file) when it cannot be
-// read or is not valid JSON.
+// read, breaks the limits above or is not valid JSON.
 Json load_json_file(const std::string& filename);
 
 }  // namespace limbmatch
