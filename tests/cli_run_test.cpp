@@ -204,6 +204,23 @@ TEST(RunCli, RefusesAHugeGridUnlessForced) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// Once found only after search, refinement and verification (exit 1): an
+// unusable --out is refused before any work, exit 2, nothing written.
+TEST(RunCli, UnusableOutIsRefusedBeforeTheSearch) {
+  const std::string job = source_path("problems/sys_h_kinematic.json");
+  const std::string file = test::write_temp("out_is_a_file", "keep me");
+  auto r = run_cli("run " + job + " --out " + file + " --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(file + ": exists and is not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(test::read_file(file), "keep me");
+  r = run_cli("run " + job + " --out /proc/limbmatch_results --quiet");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/proc/limbmatch_results: cannot be written in /proc"), std::string::npos)
+      << r.err;
+  // Refused in the validate phase: no search ran, so no progress or timing.
+  EXPECT_EQ(r.err.find("solutions"), std::string::npos) << r.err;
+}
+
 // Starts `limbmatch ARGS` (stderr to `log`), sends SIGINT after `delay` and
 // waits at most 10 s for it to exit (then kills it). Returns the wait status
 // and the seconds from the signal to the exit (negative if it was killed).

@@ -1,9 +1,13 @@
 #include "limbmatch/app/results.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "limbmatch/io/design_json.hpp"
 #include "limbmatch/core/version.hpp"
@@ -215,6 +219,25 @@ std::string designs_csv(const Job& job, const RunReport& report) {
     out << '\n';
   }
   return out.str();
+}
+
+std::vector<InputProblem> check_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(dir), ec);
+  if (ec) return {{"", "cannot be resolved: " + ec.message()}};
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+    return {{"", "exists and is not a directory (the results go into a directory)"}};
+  // The directory, or the nearest parent that exists: the one written into.
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  if (!fs::is_directory(p, ec)) return {{"", p.string() + " is not a directory"}};
+  // Writable in fact, not by its mode bits (root, read-only mounts, /proc):
+  // a probe directory made and removed at once.
+  std::string probe = (p / ".limbmatch-probe-XXXXXX").string();
+  if (::mkdtemp(probe.data()) == nullptr)
+    return {{"", "cannot be written in " + p.string() + ": " + std::strerror(errno)}};
+  ::rmdir(probe.c_str());
+  return {};
 }
 
 std::vector<std::string> write_results(const Job& job, const RunReport& report,

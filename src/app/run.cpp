@@ -77,6 +77,10 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   const GridSize grid = grid_size(job);
   if (!grid.within && !options.force)
     throw InputError(job.source, {{"search.max_points", grid.message}});
+  // Where the results go is checked now, not after the search.
+  if (!options.output_dir.empty())
+    if (auto problems = check_output_dir(options.output_dir); !problems.empty())
+      throw InputError(options.output_dir, std::move(problems));
   report.phases.push_back({"validate", seconds_since(t0)});
 
   // Search.

@@ -30,6 +30,11 @@ void write_search_json(std::ostream& os, const Job& job, const RunReport& report
 // coefficients, largest residual, verification verdict and its figures.
 std::string designs_csv(const Job& job, const RunReport& report);
 
+// Problems with `dir` as the place of a run's results, found before any work
+// is done: an existing file that is no directory, or a directory (or the
+// nearest existing parent of one to be created) the process cannot write.
+std::vector<InputProblem> check_output_dir(const std::string& dir);
+
 // Writes every results file into `dir` (created if missing); returns the
 // files written. Each file appears whole or not at all.
 std::vector<std::string> write_results(const Job& job, const RunReport& report,
