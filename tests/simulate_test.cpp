@@ -517,3 +517,34 @@ TEST(Simulate, GravityOfSystemAndScenarioMustAgree) {
 
 }  // namespace
 }  // namespace limbmatch
+
+namespace limbmatch {
+namespace {
+
+// Once a hang: `max_step: 1e-300` stepped for ever. The step budget ends it.
+TEST(SimulateBounds, MaxStepOf1e300EndsWithTheStepBudget) {
+  Scenario sc = test::toe_off_scenario();
+  sc.max_step = 1e-300;
+  sc.max_steps = 10000;
+  const SimResult r = simulate(test::sys_h(), sc, DynamicsPath::bodies);
+  EXPECT_EQ(r.status, SimStatus::step_budget) << r.message;
+  EXPECT_EQ(r.steps, 10000);
+  EXPECT_NE(r.message.find("max_steps"), std::string::npos) << r.message;
+  EXPECT_EQ(std::string(to_string(r.status)), "step_budget");
+}
+
+// Once hangs: a gravity of 1e308 and a knee rate of 1e308 gave a NaN starting
+// step, which DOP853's underflow test let through, looping for ever.
+TEST(SimulateBounds, NonFiniteStartingStepEndsAsAStepFailure) {
+  Scenario heavy = test::toe_off_scenario();
+  heavy.gravity = 1e308;
+  Scenario fast = test::toe_off_scenario();
+  fast.initial.knee_rate = 1e308;
+  for (const Scenario& sc : {heavy, fast}) {
+    const SimResult r = simulate(test::sys_h(), sc, DynamicsPath::bodies);
+    EXPECT_EQ(r.status, SimStatus::step_failure) << r.message;
+  }
+}
+
+}  // namespace
+}  // namespace limbmatch

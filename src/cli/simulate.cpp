@@ -43,7 +43,7 @@ void add_simulate(CLI::App& app, Action& action) {
       if (!csv->empty()) write_samples_csv(*csv, res.samples);
       write_simulation_json(std::cout, res, input.scenario, dp, 1);
       std::cout << '\n';
-      return res.status == SimStatus::step_failure ? 1 : 0;
+      return res.status == SimStatus::step_failure || res.status == SimStatus::step_budget ? 1 : 0;
     };
   });
 }

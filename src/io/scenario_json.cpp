@@ -125,6 +125,7 @@ Scenario read_scenario(const Json& j, const std::string& path, Diagnostics& diag
   }
   sc.max_events = r.int_number("max_events", sc.max_events);
   sc.max_step = r.number("max_step", sc.max_step);
+  sc.max_steps = r.int_number("max_steps", sc.max_steps);
   if (const Json* torques = r.array("torques", false))
     sc.torques = read_torques(*torques, r.path("torques"), diag);
   r.finish();
@@ -167,6 +168,7 @@ Json scenario_to_json(const Scenario& sc) {
                {"after_events", sc.stop.after_events}};
   j["max_events"] = sc.max_events;
   j["max_step"] = sc.max_step;
+  j["max_steps"] = sc.max_steps;
   j["torques"] = Json::array();
   for (const TorqueKnot& k : sc.torques)
     j["torques"].push_back({{"t", k.t}, {"hip", k.hip}, {"knee", k.knee}});

@@ -97,7 +97,9 @@ class Dop853 {
     bool rejected = false;
     State x_new;
     for (;;) {
-      if (h < min_step)
+      // Written so that a NaN step (a starting step from non-finite
+      // derivatives) fails here too instead of looping for ever.
+      if (!(h >= min_step))
         throw std::runtime_error("DOP853 step size underflow at t = " + std::to_string(t_));
       trial_step(sys, h, x_new);
       const double err = error_norm(h, x_new);

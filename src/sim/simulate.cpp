@@ -48,6 +48,7 @@ std::string_view to_string(SimStatus status) {
     case SimStatus::event_cap: return "event_cap";
     case SimStatus::resting_contact: return "resting_contact";
     case SimStatus::step_failure: return "step_failure";
+    case SimStatus::step_budget: return "step_budget";
     case SimStatus::invalid_initial_state: return "invalid_initial_state";
     case SimStatus::cancelled: return "cancelled";
   }
@@ -377,6 +378,14 @@ void Driver<Dense>::run() {
       break;
     }
     ++res_.steps;
+    if (res_.steps >= sc_.max_steps) {
+      // Checked after the step's events below would be more exact, but the
+      // budget is a guard against runs that never end, not a result.
+      stop(SimStatus::step_budget, "the step budget of " + std::to_string(sc_.max_steps) +
+                                       " steps (max_steps) was spent at t = " +
+                                       std::to_string(stepper_.current_time()) + " s");
+      break;
+    }
     const double t0 = stepper_.previous_time(), t1 = stepper_.current_time();
     const State& x1 = stepper_.current_state();
     if (!std::all_of(x1.begin(), x1.end(), [](double v) { return std::isfinite(v); })) {

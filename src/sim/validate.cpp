@@ -95,6 +95,7 @@ std::vector<InputProblem> validate(const Scenario& sc) {
   add_problem(out, check_count(sc.stop.after_events, 0, " (0 = never)"), "stop.after_events");
   add_problem(out, check_count(sc.max_events, 1, ""), "max_events");
   add_problem(out, check_positive(sc.max_step, "s"), "max_step");
+  add_problem(out, check_count(sc.max_steps, 1, ""), "max_steps");
   for (std::size_t i = 0; i < sc.torques.size(); ++i) {
     const TorqueKnot& k = sc.torques[i];
     add_problem(out, check_finite(k.t), "torques", i, "t");

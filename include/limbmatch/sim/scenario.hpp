@@ -88,6 +88,10 @@ struct Scenario {
   StopConditions stop;
   int max_events = 100;   // cap on events [count], >= 1: reached = chattering, reported
   double max_step = 0.05; // largest integration step [s], > 0 (bounds what one step can hide)
+  // Budget of accepted integration steps [count], >= 1: a run that spends it
+  // ends with status step_budget instead of running on (a Sys H swing of 2 s
+  // takes about 60; 10^6 steps cost about a second).
+  int max_steps = 1000000;
   std::vector<TorqueKnot> torques;  // empty = passive swing
 };
 

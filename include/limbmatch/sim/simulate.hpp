@@ -86,6 +86,7 @@ enum class SimStatus {
   event_cap,           // max_events reached: chattering or a cascade of impacts
   resting_contact,     // the foot stays pressed against a surface (sliding is not modelled)
   step_failure,        // the integrator failed (non-finite state or no acceptable step)
+  step_budget,         // Scenario::max_steps accepted steps spent before the end time
   invalid_initial_state,  // the foot starts inside a surface
   cancelled,           // stopped early by a cancellation request (the samples end there)
 };
