@@ -113,6 +113,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadLimb{"duplicate_key",
                 R"({"thigh": {"length": 0.6, "length": 0.7, "masses": [{"mass": 1, "position": 0.2}]}, )" SHANK "}",
                 "thigh.length: is given twice in one object"},
+        // Once exit 0 with "k": null.
+        BadLimb{"masses_summing_past_a_double",
+                R"({"thigh": {"length": 0.6, "masses": [{"mass": 1e308, "position": 0.2}, {"mass": 1e308, "position": 0.3}]}, )" SHANK "}",
+                "thigh: its masses and moments add up beyond a double's range"},
         BadLimb{"massless_shank",
                 R"({"thigh": {"length": 0.6, "masses": [{"mass": 4, "position": 0.2}]}, "shank": {"length": 0.5}})",
                 "shank: carries no mass"}),

@@ -5,6 +5,7 @@
 
 #include "limbmatch/core/checks.hpp"
 #include "limbmatch/core/format.hpp"
+#include "limbmatch/model/coefficients.hpp"
 
 namespace limbmatch {
 
@@ -61,6 +62,19 @@ std::vector<InputProblem> validate(const Limb& limb) {
   // knee angle: det = J1 J2 + l1^2 (M2 J2 - S2^2) > 0.
   const LinkMoments m1 = moments(limb.thigh), m2 = moments(limb.shank);
   const double l1 = limb.thigh.length;
+  // Finite parts can still sum past a double (two masses of 1e308 kg): the
+  // coefficients would be infinite.
+  for (const auto& [name, m] : {std::pair{"thigh", m1}, std::pair{"shank", m2}})
+    if (!std::isfinite(m.mass) || !std::isfinite(m.first) || !std::isfinite(m.second))
+      out.push_back({name, "its masses and moments add up beyond a double's range"});
+  if (!out.empty()) return out;
+  const Coefficients c = coefficients(limb);
+  for (double v : to_array(c))
+    if (!std::isfinite(v)) {
+      out.push_back({"", "its coefficients overflow a double (k = " + format_number(c.k) +
+                             " kg, f = " + format_number(c.f) + " kg m^2)"});
+      return out;
+    }
   if (m2.second <= 0.0) {
     out.push_back({"shank", "carries no mass away from the knee: the swing is undefined"});
   } else {
