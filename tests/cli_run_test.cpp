@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -219,6 +220,27 @@ TEST(RunCli, UnusableOutIsRefusedBeforeTheSearch) {
       << r.err;
   // Refused in the validate phase: no search ran, so no progress or timing.
   EXPECT_EQ(r.err.find("solutions"), std::string::npos) << r.err;
+}
+
+// Once left for good: a run killed (SIGKILL) while writing leaves its
+// `NAME.tmp.PID`; the next run into the directory removes it, and keeps a
+// temporary whose writer still runs.
+TEST(RunCli, StaleTemporariesOfAKilledRunAreRemovedByTheNext) {
+  const std::string dir = fresh_dir("stale");
+  fs::create_directories(dir);
+  // A pid no process has: the largest kill() says does not exist.
+  int dead = 4194000;
+  while (::kill(dead, 0) == 0 || errno != ESRCH) --dead;
+  const std::string stale = dir + "/results.json.tmp." + std::to_string(dead);
+  const std::string live = dir + "/designs.csv.tmp." + std::to_string(::getpid());
+  std::ofstream(stale) << "half a document";
+  std::ofstream(live) << "being written";
+  const auto r = run_cli("run " + source_path("problems/sys_h_full.json") + " --out " + dir +
+                         " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(dir + "/results.json"));
 }
 
 // Starts `limbmatch ARGS` (stderr to `log`), sends SIGINT after `delay` and

@@ -244,6 +244,7 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
                                        const std::string& dir) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
+  remove_stale_temporaries(dir);  // what a killed earlier run left behind
   std::vector<std::string> written;
   auto put = [&](const std::string& name, const std::string& content) {
     const std::string path = (fs::path(dir) / name).string();

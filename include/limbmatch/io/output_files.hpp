@@ -4,6 +4,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace limbmatch {
 
@@ -17,5 +18,10 @@ void write_file_atomically(const std::string& path, const std::string& content);
 // held whole in memory.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);
+
+// Removes the temporaries (`NAME.tmp.PID`) that a writer killed before its
+// rename left in `dir`: those whose process no longer runs. Returns the
+// files removed.
+std::vector<std::string> remove_stale_temporaries(const std::string& dir);
 
 }  // namespace limbmatch
