@@ -17,16 +17,7 @@
 namespace limbmatch {
 namespace {
 
-DesignSpace sys_h_space() {
-  DesignSpace s;
-  s.thigh.length = s.thigh.fixed.length = 0.6;
-  s.shank.length = s.shank.fixed.length = 0.5;
-  s.thigh.free = {{"m1a", {0, 8}, {0, 0.4}, PositionAnchor::joint},
-                  {"m1b", {0, 7}, {0, 0.4}, PositionAnchor::previous}};
-  s.shank.free = {{"m2a", {0, 4}, {0, 0.2}, PositionAnchor::joint},
-                  {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
-  return s;
-}
+using test::sys_h_space;
 
 const Coefficients kTarget = coefficients(test::sys_h());
 

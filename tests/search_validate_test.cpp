@@ -21,22 +21,12 @@ namespace limbmatch {
 namespace {
 
 using test::one_problem;
+using test::refused;
+using test::sys_h_space;
 using test::text;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
-// Paper 2's Sys H design space (problems/sys_h_kinematic.json), built in C++.
-DesignSpace sys_h_space() {
-  DesignSpace s;
-  s.thigh.length = 0.6;
-  s.shank.length = 0.5;
-  s.thigh.free = {{"m1a", {0, 8}, {0, 0.4}, PositionAnchor::joint},
-                  {"m1b", {0, 7}, {0, 0.4}, PositionAnchor::previous}};
-  s.shank.free = {{"m2a", {0, 4}, {0, 0.2}, PositionAnchor::joint},
-                  {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
-  return s;
-}
 
 const Coefficients kTarget = coefficients(test::sys_h());
 
@@ -200,18 +190,6 @@ TEST(ValidateReachable, LinkLengthsAndReach) {
 }
 
 // ---- Entry checks
-
-template <class F>
-std::vector<InputProblem> refused(F call, const std::string& source) {
-  try {
-    call();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.source(), source) << e.what();
-    return e.problems();
-  }
-  ADD_FAILURE() << source << " accepted invalid input";
-  return {};
-}
 
 TEST(EntryChecks, SearchPlanAndCountRefuseInvalidArguments) {
   DesignSpace s = sys_h_space();

@@ -146,3 +146,36 @@ inline ::testing::AssertionResult one_problem(const std::vector<InputProblem>& p
 }
 
 }  // namespace limbmatch::test
+
+#include "limbmatch/search/design_space.hpp"
+
+namespace limbmatch::test {
+
+// The problems an InputError carries, or a failure if none was thrown (or it
+// named another source).
+template <class F>
+std::vector<InputProblem> refused(F call, const std::string& source) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.source(), source) << e.what();
+    return e.problems();
+  }
+  ADD_FAILURE() << source << " accepted invalid input";
+  return {};
+}
+
+// Paper 2's Sys H design space (problems/sys_h_kinematic.json), built in C++:
+// two free masses per link, the second placed from the first.
+inline DesignSpace sys_h_space() {
+  DesignSpace s;
+  s.thigh.length = s.thigh.fixed.length = 0.6;
+  s.shank.length = s.shank.fixed.length = 0.5;
+  s.thigh.free = {{"m1a", {0, 8}, {0, 0.4}, PositionAnchor::joint},
+                  {"m1b", {0, 7}, {0, 0.4}, PositionAnchor::previous}};
+  s.shank.free = {{"m2a", {0, 4}, {0, 0.2}, PositionAnchor::joint},
+                  {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
+  return s;
+}
+
+}  // namespace limbmatch::test

@@ -20,6 +20,7 @@ namespace limbmatch {
 namespace {
 
 using test::one_problem;
+using test::refused;
 using test::text;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -242,19 +243,6 @@ TEST(ValidateVerifyOptions, OneCasePerRule) {
 }
 
 // ---- Entry checks
-
-// The problems an InputError carries, or a failure if none was thrown.
-template <class F>
-std::vector<InputProblem> refused(F call, const std::string& source) {
-  try {
-    call();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.source(), source) << e.what();
-    return e.problems();
-  }
-  ADD_FAILURE() << source << " accepted invalid input";
-  return {};
-}
 
 TEST(EntryChecks, SimulateRefusesAnInvalidScenarioOrLimb) {
   Scenario sc = toe_off();
