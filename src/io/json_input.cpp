@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <unordered_set>
 
 namespace limbmatch {
 
@@ -284,9 +285,8 @@ class PathTracker {
       case Json::parse_event_t::key: {
         Frame& f = frames_.back();
         f.key = parsed.get<std::string>();
-        if (std::find(f.keys.begin(), f.keys.end(), f.key) != f.keys.end())
+        if (!f.keys.insert(f.key).second)
           throw InputProblem{path(), "is given twice in one object"};
-        f.keys.push_back(f.key);
         break;
       }
       case Json::parse_event_t::object_end:
@@ -306,7 +306,8 @@ class PathTracker {
     bool object = false;
     std::string key;
     std::size_t index = 0;
-    std::vector<std::string> keys;  // seen so far (objects here are small)
+    std::unordered_set<std::string> keys;  // seen so far (hashed: a hostile document may
+                                           // hold an object of a million keys)
   };
   void next() {
     if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
