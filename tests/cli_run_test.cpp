@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "limbmatch/io/json_input.hpp"
+#include "limbmatch/io/output_files.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {
@@ -78,6 +79,15 @@ TEST_P(ShippedJob, RunsAndWritesConformingResults) {
   EXPECT_TRUE(fs::exists(dir + "/trajectory_reference_scenario0.csv"));
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  // One set: the manifest names every file, checks, and carries the run id.
+  EXPECT_EQ(validate_with_schema("schema/manifest.schema.json", dir + "/manifest.json"), 0);
+  std::string run_id;
+  EXPECT_TRUE(check_output_set(dir, &run_id).empty());
+  EXPECT_EQ(run_id, res["run_id"].get<std::string>());
+  const Json manifest = load_json_file(dir + "/manifest.json");
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) files += entry.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(manifest["files"].size() + 1, files);
   fs::remove_all(dir);
 }
 
@@ -94,6 +104,7 @@ INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(shipped_jobs(
 TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
   auto strip = [](Json r) {
     r.erase("seconds");
+    r.erase("run_id");
     r.erase("threads_requested");
     r.erase("threads_used");
     r["search"].erase("seconds");
@@ -330,6 +341,125 @@ TEST(RunCli, InterruptedSearchPhaseExitsPromptly) {
   // `limbmatch search` stops the same way and prints nothing.
   expect_prompt_interrupt("search-cmd", {"search", job, "--force"}, std::chrono::milliseconds(500),
                           "nothing; nothing printed");
+}
+
+// A design job whose write phase is a good part of its run: fine-sampled
+// trajectories of every objective's best design.
+std::string job_with_large_trajectories() {
+  return sys_h_job_with(
+      [](Json& j) {
+        Json swing = {{"initial", {{"hip", -0.349066}, {"knee", 0.698132}, {"hip_rate", 0.5}}},
+                      {"duration", 1.0},
+                      {"sample_interval", 2e-4}};
+        j["verify"] = {{"scenarios", {swing, swing}}};
+      },
+      "large_trajectories");
+}
+
+std::string staging_left(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(".limbmatch-staging.", 0) == 0 || n.find(".tmp.") != std::string::npos) return n;
+  }
+  return "";
+}
+
+pid_t start_cli(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen((log + ".out").c_str(), "w", stdout);
+    std::vector<char*> argv{const_cast<char*>(LIMBMATCH_CLI)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(LIMBMATCH_CLI, argv.data());
+    std::_Exit(127);
+  }
+  return pid;
+}
+
+// SIGKILL at moments spread over a run, most in its write phase: the
+// directory holds either a whole set (the previous run's or the new one's,
+// its manifest checking) or, killed while publishing, no manifest at all:
+// never a manifest over files of two runs. The next run cleans up.
+TEST(RunCli, KilledAnyTimeNeverLeavesTwoRunsFilesAsOneSet) {
+  const std::string job = job_with_large_trajectories();
+  const std::string dir = fresh_dir("killed");
+  const auto first = run_cli("run " + job + " --out " + dir + " --quiet");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  std::string previous;
+  ASSERT_TRUE(check_output_set(dir, &previous).empty());
+  // How long a run takes here, to spread the kills over it.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_cli("run " + job + " --out " + dir + " --quiet").exit_code, 0);
+  const double run_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(check_output_set(dir, &previous).empty());
+  int whole_previous = 0, whole_new = 0, no_manifest = 0;
+  constexpr int kTrials = 12;
+  for (int i = 0; i < kTrials; ++i) {
+    const pid_t pid = start_cli({"run", job, "--out", dir, "--quiet"}, dir + ".log");
+    ASSERT_GT(pid, 0);
+    const double at = run_seconds * (0.3 + 0.75 * i / (kTrials - 1));
+    std::this_thread::sleep_for(std::chrono::duration<double>(at));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    std::string id;
+    const auto problems = check_output_set(dir, &id);
+    if (!fs::exists(dir + "/manifest.json")) {
+      ++no_manifest;
+    } else {
+      EXPECT_TRUE(problems.empty()) << "kill at " << at << " s: " << problems.front();
+      if (id == previous) ++whole_previous;
+      else ++whole_new;
+      previous = id;
+    }
+  }
+  std::printf("[ kills    ] %d SIGKILLs over a %.2f s run: %d previous set whole, %d new set whole, "
+              "%d no manifest\n",
+              kTrials, run_seconds, whole_previous, whole_new, no_manifest);
+  const auto last = run_cli("run " + job + " --out " + dir + " --quiet");
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+  EXPECT_TRUE(check_output_set(dir).empty());
+  EXPECT_EQ(staging_left(dir), "");
+}
+
+// SIGINT at moments spread over a run: exit 1 and the previous set whole,
+// or (the signal came while publishing, or after) exit 0 and the new set
+// whole, with a word on stderr when it came while publishing.
+TEST(RunCli, InterruptedWhileWritingCompletesTheSetOrKeepsThePreviousOne) {
+  const std::string job = job_with_large_trajectories();
+  const std::string dir = fresh_dir("interrupted_writing");
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_cli("run " + job + " --out " + dir + " --quiet").exit_code, 0);
+  const double run_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  int kept = 0, completed = 0;
+  constexpr int kTrials = 10;
+  for (int i = 0; i < kTrials; ++i) {
+    std::string previous;
+    ASSERT_TRUE(check_output_set(dir, &previous).empty());
+    const double at = run_seconds * (0.3 + 0.75 * i / (kTrials - 1));
+    const Interrupted r = interrupt_after({"run", job, "--out", dir, "--quiet"},
+                                          std::chrono::milliseconds(int(1000 * at)), dir + ".log");
+    ASSERT_GE(r.seconds, 0.0) << "did not stop within 10 s of SIGINT";
+    ASSERT_TRUE(WIFEXITED(r.status));
+    std::string id;
+    EXPECT_TRUE(check_output_set(dir, &id).empty());
+    EXPECT_EQ(staging_left(dir), "");
+    if (WEXITSTATUS(r.status) == 1) {
+      ++kept;
+      EXPECT_EQ(id, previous);
+      EXPECT_NE(test::read_file(dir + ".log").find("keeps what it held"), std::string::npos);
+    } else {
+      ++completed;
+      EXPECT_EQ(WEXITSTATUS(r.status), 0);
+      EXPECT_NE(id, previous);
+    }
+  }
+  std::printf("[ SIGINTs  ] %d over a %.2f s run: %d kept the previous set, %d completed the new one\n",
+              kTrials, run_seconds, kept, completed);
 }
 
 }  // namespace

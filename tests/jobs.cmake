@@ -11,3 +11,5 @@ limbmatch_test(cancellation_test)
 limbmatch_test(run_test)
 # Reading JSON under the input limits.
 limbmatch_test(json_input_test)
+# A run's files published as one set (staging, manifest, cancellation, faults).
+limbmatch_test(output_files_test)

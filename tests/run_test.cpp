@@ -4,6 +4,7 @@
 // finds nothing), verification on or off, and the documents it writes.
 #include "limbmatch/app/run.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 
 #include "limbmatch/app/results.hpp"
 #include "limbmatch/io/design_json.hpp"
+#include "limbmatch/io/output_files.hpp"
 #include "test_support.hpp"
 
 namespace limbmatch {
@@ -181,6 +183,46 @@ TEST(RunJob, SearchDocumentIsTheSummaryAndTheSolves) {
     EXPECT_EQ(o["solves"].size(), 2u * job.search.refine.solvers.size());
     for (const auto& s : o["solves"]) EXPECT_TRUE(s["start_index"].is_number());
   }
+}
+
+// A cancellation while the results are written, at each file: the run
+// reports itself cancelled and the directory keeps the previous set.
+TEST(RunJob, CancelledWhileWritingKeepsThePreviousResults) {
+  Job job = sys_h_job();
+  job.search.refine_enabled = false;
+  const std::string dir = ::testing::TempDir() + "limbmatch_run_write_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  RunOptions options;
+  options.output_dir = dir;
+  const RunReport first = run_job(job, options);
+  ASSERT_FALSE(first.cancelled);
+  ASSERT_FALSE(first.files.empty());
+  std::string id;
+  ASSERT_TRUE(check_output_set(dir, &id).empty());
+  EXPECT_EQ(id, first.run_id);
+  std::size_t calls = 0;
+  for (std::size_t at = 0;; ++at) {
+    Cancellation cancel;
+    std::size_t heard = 0;
+    options.cancel = &cancel;
+    options.progress = [&](const std::string& phase, double) {
+      if (phase == "write" && heard++ == at) cancel.request();
+    };
+    const RunReport r = run_job(job, options);
+    if (heard <= at) {  // every file written before the request could come
+      EXPECT_FALSE(r.cancelled);
+      break;
+    }
+    ++calls;
+    EXPECT_TRUE(r.cancelled) << at;
+    EXPECT_TRUE(r.files.empty()) << at;
+    EXPECT_EQ(std::count(r.finished.begin(), r.finished.end(), "verify"), 1) << at;
+    std::string now;
+    EXPECT_TRUE(check_output_set(dir, &now).empty()) << at;
+    EXPECT_EQ(now, first.run_id) << at;
+  }
+  EXPECT_GE(calls, 3u);  // designs.csv, trajectories, results.json
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -163,7 +163,17 @@ TEST(ValidateScenario, OneCasePerRule) {
   EXPECT_TRUE(one_problem(with([](Scenario& s) { s.sample_interval = 0.0; }), "sample_interval",
                           "must be > 0 s"));
   EXPECT_TRUE(one_problem(with([](Scenario& s) { s.sample_interval = 1e-8; }), "sample_interval",
-                          "more than 10^7 samples"));
+                          "samples over the duration, more than the"));
+  // The cap is a memory budget: just under it is accepted, just over refused.
+  EXPECT_TRUE(with([](Scenario& s) {
+                s.duration = 1.0;
+                s.sample_interval = 1.0 / static_cast<double>(kMaxSamples - 2);
+              }).empty());
+  EXPECT_TRUE(one_problem(with([](Scenario& s) {
+                            s.duration = 1.0;
+                            s.sample_interval = 1.0 / static_cast<double>(kMaxSamples);
+                          }),
+                          "sample_interval", "MiB in all) a simulation holds"));
   EXPECT_TRUE(one_problem(with([](Scenario& s) { s.gravity = -9.81; }), "gravity",
                           "must be >= 0 m/s^2; got -9.81"));
   EXPECT_TRUE(one_problem(with([](Scenario& s) { s.tolerance.relative = 0.0; }),

@@ -82,6 +82,7 @@ Json results_head(const Job& job, const RunReport& report) {
   Json j;
   j["limbmatch_results"] = kResultsFormatVersion;
   j["limbmatch_version"] = LIMBMATCH_VERSION;
+  j["run_id"] = report.run_id;  // the same as in the directory's manifest.json
   j["job"] = resolved_job_json(job);
   j["source"] = job.source;
   if (!s.notes.empty()) j["notes"] = s.notes;
@@ -241,46 +242,53 @@ std::vector<InputProblem> check_output_dir(const std::string& dir) {
 }
 
 std::vector<std::string> write_results(const Job& job, const RunReport& report,
-                                       const std::string& dir) {
-  namespace fs = std::filesystem;
-  fs::create_directories(dir);
-  remove_stale_temporaries(dir);  // what a killed earlier run left behind
-  std::vector<std::string> written;
-  auto put = [&](const std::string& name, const std::string& content) {
-    const std::string path = (fs::path(dir) / name).string();
-    write_file_atomically(path, content);
-    written.push_back(path);
+                                       const std::string& dir, const Cancellation* cancel,
+                                       const ProgressCallback* progress) {
+  OutputSet set(dir, report.run_id.empty() ? new_run_id() : report.run_id, cancel);
+  const bool trajectories = job.output.trajectories && !report.reference_runs.empty();
+  std::size_t best = 0;
+  for (const ReportedDesign& d : report.designs) best += d.label.rfind("best:", 0) == 0 ? 1 : 0;
+  // Progress in files staged (the trajectories' simulations are most of the work).
+  const double files = (job.output.designs_csv ? 1.0 : 0.0) + 1.0 +
+                       (trajectories ? double(job.verify.scenarios.size() * (1 + best)) : 0.0);
+  double staged = 0.0;
+  auto step = [&] {
+    staged += 1.0;
+    if (progress && *progress) (*progress)(staged / files);
   };
-  if (job.output.designs_csv) put("designs.csv", designs_csv(job, report));
-  if (job.output.trajectories && !report.reference_runs.empty()) {
+  if (progress && *progress) (*progress)(0.0);
+  if (job.output.designs_csv) {
+    set.add("designs.csv", designs_csv(job, report));
+    step();
+  }
+  if (trajectories) {
     const SearchJob& s = job.search;
     for (std::size_t k = 0; k < job.verify.scenarios.size(); ++k) {
       const std::string suffix = "_scenario" + std::to_string(k) + ".csv";
-      put("trajectory_reference" + suffix, samples_csv(report.reference_runs[k].samples));
+      const auto& reference = report.reference_runs[k].samples;
+      set.add("trajectory_reference" + suffix,
+              [&](std::ostream& os) { write_samples_csv(os, reference); });
+      step();
       for (const ReportedDesign& d : report.designs) {
         if (d.label.rfind("best:", 0) != 0) continue;
-        const SimResult r =
-            simulate(realize(s.space, d.design.x), job.verify.scenarios[k], job.verify.path);
-        put("trajectory_" + d.label.substr(5) + suffix, samples_csv(r.samples));
+        const SimResult r = simulate(realize(s.space, d.design.x), job.verify.scenarios[k],
+                                     job.verify.path, cancel);
+        if (r.status == SimStatus::cancelled) throw WriteCancelled();
+        set.add("trajectory_" + d.label.substr(5) + suffix,
+                [&](std::ostream& os) { write_samples_csv(os, r.samples); });
+        step();
       }
     }
   }
-  // results.json last: its presence says the run's files are complete.
-  const std::string results = (fs::path(dir) / "results.json").string();
-  write_file_atomically(results, [&](std::ostream& os) { write_results_json(os, job, report); });
-  written.push_back(results);
-  // Trajectories an earlier run left (other objectives, more scenarios) would
-  // pass for this run's: remove them. Nothing else in the directory is touched.
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    const bool ours = name.rfind("trajectory_", 0) == 0 && name.size() > 4 &&
-                      name.compare(name.size() - 4, 4, ".csv") == 0;
-    const bool this_run = std::any_of(written.begin(), written.end(), [&](const std::string& w) {
-      return fs::path(w).filename() == entry.path().filename();
-    });
-    if (ours && !this_run) fs::remove(entry.path());
-  }
-  return written;
+  set.add("results.json", [&](std::ostream& os) { write_results_json(os, job, report); });
+  step();
+  // Trajectories of an earlier run that had no manifest (other objectives,
+  // more scenarios) would pass for this run's: they go too. Nothing else in
+  // the directory is touched.
+  return set.publish([](const std::string& name) {
+    return name.rfind("trajectory_", 0) == 0 && name.size() > 4 &&
+           name.compare(name.size() - 4, 4, ".csv") == 0;
+  });
 }
 
 }  // namespace limbmatch

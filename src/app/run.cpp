@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "limbmatch/app/results.hpp"
+#include "limbmatch/io/output_files.hpp"
 
 namespace limbmatch {
 
@@ -63,6 +64,7 @@ std::string refinement_label(const Objective& objective, const RefineSolve& solv
 
 RunReport run_job(const Job& job, const RunOptions& options) {
   RunReport report;
+  report.run_id = new_run_id();
   const SearchJob& s = job.search;
   const Cancellation* cancel = options.cancel;
   auto progress_of = [&](const char* phase) {
@@ -154,7 +156,17 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     report.cancelled = true;
     return report;
   }
-  if (!options.output_dir.empty()) report.files = write_results(job, report, options.output_dir);
+  if (!options.output_dir.empty()) {
+    try {
+      const ProgressCallback write_progress = progress_of("write");
+      report.files = write_results(job, report, options.output_dir, cancel, &write_progress);
+    } catch (const WriteCancelled&) {
+      report.cancelled = true;  // the directory keeps the previous set
+      return report;
+    }
+    report.interrupted_while_publishing = cancelled(cancel);
+    report.finished.push_back("write");
+  }
   return report;
 }
 

@@ -82,9 +82,12 @@ void add_run(CLI::App& app, Action& action) {
         std::cerr << "limbmatch: " << report.threads.note << '\n';
       if (report.cancelled) {
         std::cerr << "limbmatch: interrupted; finished: " << finished_phases(report)
-                  << "; no results written\n";
+                  << "; no results written (" << args->out << " keeps what it held)\n";
         return 1;
       }
+      if (report.interrupted_while_publishing)
+        std::cerr << "limbmatch: interrupted while publishing the results: too late to stop, "
+                     "the set in " << args->out << " is complete\n";
       std::size_t verified = 0, checked = 0;
       for (const auto& d : report.designs)
         if (d.verification) ++checked, verified += d.verification->verified ? 1 : 0;

@@ -118,8 +118,7 @@ void write_simulation_json(std::ostream& os, const SimResult& result, const Scen
   w.end_object();
 }
 
-std::string samples_csv(const std::vector<Sample>& samples) {
-  std::ostringstream out;
+void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples) {
   out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,energy,"
          "hip_force_x,hip_force_y,knee_force_x,knee_force_y,hip_force_radial,"
          "hip_force_tangential,knee_force_radial,knee_force_tangential,foot_x,foot_y,locked\n";
@@ -132,12 +131,17 @@ std::string samples_csv(const std::vector<Sample>& samples) {
       out << format_number(x) << ',';
     out << (s.locked ? 1 : 0) << '\n';
   }
+}
+
+std::string samples_csv(const std::vector<Sample>& samples) {
+  std::ostringstream out;
+  write_samples_csv(out, samples);
   return out.str();
 }
 
 void write_samples_csv(const std::string& filename, const std::vector<Sample>& samples) {
   try {
-    write_file_atomically(filename, samples_csv(samples));
+    write_file_atomically(filename, [&](std::ostream& os) { write_samples_csv(os, samples); });
   } catch (const std::runtime_error&) {
     throw InputError(filename, {{"", "cannot write the file"}});
   }

@@ -5,6 +5,7 @@
 
 #include "limbmatch/core/checks.hpp"
 #include "limbmatch/core/format.hpp"
+#include "limbmatch/sim/simulate.hpp"
 
 namespace limbmatch {
 
@@ -83,9 +84,14 @@ std::vector<InputProblem> validate(const Scenario& sc) {
   add_problem(out, check_positive(sc.duration, "s"), "duration");
   add_problem(out, check_positive(sc.sample_interval, "s"), "sample_interval");
   if (std::isfinite(sc.duration) && sc.duration > 0.0 && std::isfinite(sc.sample_interval) &&
-      sc.sample_interval > 0.0 && !(sc.duration / sc.sample_interval <= 1e7))
+      sc.sample_interval > 0.0 &&
+      !(sc.duration / sc.sample_interval < static_cast<double>(kMaxSamples)))
     out.push_back({"sample_interval",
-                   "gives more than 10^7 samples over the duration; choose a larger interval"});
+                   "gives " + format_number(std::floor(sc.duration / sc.sample_interval) + 1) +
+                       " samples over the duration, more than the " +
+                       std::to_string(kMaxSamples) + " (" + std::to_string(sizeof(Sample)) +
+                       " bytes each, " + std::to_string(kMaxSampleBytes >> 20) +
+                       " MiB in all) a simulation holds; choose a larger interval"});
   add_problem(out, check_at_least(sc.gravity, 0.0, "m/s^2"), "gravity");
   for (std::size_t i = 0; i < sc.surfaces.size(); ++i)
     if (const auto problems = validate(sc.surfaces[i]); !problems.empty())

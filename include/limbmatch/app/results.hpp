@@ -1,5 +1,5 @@
 // The documents of a design job: results.json (versioned), designs.csv and
-// trajectory CSVs, each written atomically into the output directory; and
+// trajectory CSVs, published into the output directory as one set; and
 // the summary `limbmatch search` prints. Large arrays (the Pareto set, the
 // reported designs) are streamed design by design (json_writer.hpp).
 #pragma once
@@ -35,9 +35,14 @@ std::string designs_csv(const Job& job, const RunReport& report);
 // nearest existing parent of one to be created) the process cannot write.
 std::vector<InputProblem> check_output_dir(const std::string& dir);
 
-// Writes every results file into `dir` (created if missing); returns the
-// files written. Each file appears whole or not at all.
+// Writes every results file into `dir` (created if missing) as one set
+// (output_files.hpp's OutputSet: staged, then published together with
+// `manifest.json` last); returns the files published. Throws WriteCancelled
+// when `cancel` is requested before publishing began: `dir` then keeps the
+// previous set untouched. `progress` hears the fraction of files staged.
 std::vector<std::string> write_results(const Job& job, const RunReport& report,
-                                       const std::string& dir);
+                                       const std::string& dir,
+                                       const Cancellation* cancel = nullptr,
+                                       const ProgressCallback* progress = nullptr);
 
 }  // namespace limbmatch

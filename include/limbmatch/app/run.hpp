@@ -5,7 +5,10 @@
 //
 // Numerical orchestration only; the results documents are written by
 // results.hpp. A cancellation token stops any phase within 0.1 s of work;
-// the report then says which phases finished, and nothing is written.
+// the report then says which phases finished, and nothing is written: a
+// request while the results are staged leaves the output directory's
+// previous set as it was; one while they are published (a few renames) comes
+// too late, and the set completes (RunReport::interrupted_while_publishing).
 #pragma once
 
 #include <cstdint>
@@ -77,6 +80,10 @@ struct RunReport {
   bool cancelled = false;                 // stopped by the cancellation token
   std::vector<std::string> finished;      // phases completed: "search", "refine", "verify"
   std::vector<std::string> files;         // files written (RunOptions::output_dir)
+  std::string run_id;                     // a random UUID, in results.json and manifest.json
+  // The cancellation came while the results were being published: too late
+  // to stop, the set was completed (`files`), and `cancelled` stays false.
+  bool interrupted_while_publishing = false;
 };
 
 // The label of a refinement solve: "refined:<objective>:<solver>:<start>".

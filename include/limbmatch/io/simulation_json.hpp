@@ -42,6 +42,7 @@ void write_simulation_json(std::ostream& os, const SimResult& result, const Scen
 // Samples as CSV with a header row (t, angles, rates, accelerations, energy,
 // forces in the world and link frames, foot, locked).
 std::string samples_csv(const std::vector<Sample>& samples);
+void write_samples_csv(std::ostream& os, const std::vector<Sample>& samples);  // streamed
 // Writes samples_csv atomically; a file that cannot be written is bad input
 // (InputError naming it).
 void write_samples_csv(const std::string& filename, const std::vector<Sample>& samples);

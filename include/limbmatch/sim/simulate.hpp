@@ -66,6 +66,14 @@ struct Sample {
   bool locked = false;      // knee held at full extension by the stop
 };
 
+// A simulation holds every sample in memory (one Sample each, plus the event
+// samples), so the sample count is bounded by memory: at most kMaxSampleBytes
+// of samples, kMaxSamples of them (validate(Scenario) refuses a duration and
+// sample_interval that would need more). Written as CSV, a sample takes
+// about 740 bytes more.
+inline constexpr std::size_t kMaxSampleBytes = std::size_t{512} << 20;  // 512 MiB
+inline constexpr std::size_t kMaxSamples = kMaxSampleBytes / sizeof(Sample);
+
 enum class EventKind { knee_lock, knee_unlock, contact };
 std::string_view to_string(EventKind kind);
 
