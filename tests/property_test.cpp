@@ -4,10 +4,13 @@
 // 0.1-20 kg, anywhere on links 0.2-0.6 m long); the invariants are computed
 // here from the limb's own bodies, never through the functions that integrate.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -136,15 +139,15 @@ RunDifference compare_runs(const SimResult& a, const SimResult& b) {
                   a.samples.size() == b.samples.size();
   if (!d.same_events) return d;
   for (std::size_t i = 0; i < a.events.size(); ++i) {
-    d.same_events &= a.events[i].kind == b.events[i].kind &&
-                     a.events[i].surface == b.events[i].surface;
+    d.same_events &=
+        a.events[i].kind == b.events[i].kind && a.events[i].surface == b.events[i].surface;
     d.event_time = std::max(d.event_time, std::abs(a.events[i].t - b.events[i].t));
   }
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const SwingState &x = a.samples[i].state, &y = b.samples[i].state;
     d.angle = std::max({d.angle, std::abs(x.theta1 - y.theta1), std::abs(x.phi - y.phi)});
-    d.rate = std::max({d.rate, std::abs(x.theta1_rate - y.theta1_rate),
-                       std::abs(x.phi_rate - y.phi_rate)});
+    d.rate = std::max(
+        {d.rate, std::abs(x.theta1_rate - y.theta1_rate), std::abs(x.phi_rate - y.phi_rate)});
   }
   return d;
 }
@@ -184,7 +187,7 @@ std::string sci(double x) {
 // The error is the integrator's: DOP853 keeps each step's local error below
 // the tolerance tol (relative to the state, RMS), so over a 1 s swing of some
 // tens of steps the energy wanders by a few tol times the energy scale
-// (measured: at most 2.5 tol). 25 tol bounds it, at a loose and a tight
+// (measured: at most 2.8 tol). 25 tol bounds it, at a loose and a tight
 // tolerance alike, on both paths; a model error (a wrong term in the
 // equations) does not shrink with the tolerance and fails at the tight one.
 TEST(Property, EnergyIsConservedBetweenEvents) {
@@ -221,7 +224,8 @@ TEST(Property, EnergyIsConservedBetweenEvents) {
       }
       const double ratio = drift / scale / tol;
       worst_ratio[i % 2] = std::max(worst_ratio[i % 2], ratio);
-      EXPECT_LE(ratio, 25.0) << "relative energy drift " << drift / scale << " at tolerance " << tol;
+      EXPECT_LE(ratio, 25.0) << "relative energy drift " << drift / scale << " at tolerance "
+                             << tol;
     }
   }
   report("energy", cases,
@@ -244,7 +248,7 @@ TEST(Property, KneeLockConservesHipAngularMomentumAndNeverGainsEnergy) {
   Rng rng(0x5eed0002);
   const int cases = 200;
   int locks = 0;
-  double worst_momentum = 0.0, worst_gain = -1.0, least_loss = 1.0;
+  double worst_momentum = 0.0, worst_gain = -1.0;
   for (int i = 0; i < cases; ++i) {
     SCOPED_TRACE("case " + std::to_string(i));
     const Limb limb = random_limb(rng);
@@ -264,26 +268,28 @@ TEST(Property, KneeLockConservesHipAngularMomentumAndNeverGainsEnergy) {
     EXPECT_EQ(e.after.knee_rate(), 0.0);
     const Mechanics before = mechanics(limb, e.before, sc.gravity);
     const Mechanics after = mechanics(limb, e.after, sc.gravity);
-    // Momentum scale: what one rate of 1 rad/s more would change it by,
-    // times the rates' size (the sum's terms).
+    // Momentum scale: 2T / (|theta1'| + |phi'|), the size of a momentum at
+    // these rates (H itself can nearly cancel), plus |H|.
     const double rates = std::abs(e.before.theta1_rate) + std::abs(e.before.phi_rate);
-    const double mscale = 2.0 * before.kinetic / std::max(rates, 1e-300) + std::abs(before.momentum);
+    const double mscale =
+        2.0 * before.kinetic / std::max(rates, 1e-300) + std::abs(before.momentum);
     const double dm = std::abs(after.momentum - before.momentum) / mscale;
     worst_momentum = std::max(worst_momentum, dm);
     EXPECT_LE(dm, 1e-13) << "H before " << before.momentum << ", after " << after.momentum;
     const double gain = (after.kinetic - before.kinetic) / before.kinetic;
     worst_gain = std::max(worst_gain, gain);
-    least_loss = std::min(least_loss, -gain);
     EXPECT_LE(gain, 1e-14);
     // The event records the same energies.
-    EXPECT_NEAR(e.energy_before, before.energy(), 1e-12 * (before.kinetic + well_depth(limb, sc.gravity)));
-    EXPECT_NEAR(e.energy_after, after.energy(), 1e-12 * (before.kinetic + well_depth(limb, sc.gravity)));
+    EXPECT_NEAR(e.energy_before, before.energy(),
+                1e-12 * (before.kinetic + well_depth(limb, sc.gravity)));
+    EXPECT_NEAR(e.energy_after, after.energy(),
+                1e-12 * (before.kinetic + well_depth(limb, sc.gravity)));
   }
   EXPECT_EQ(locks, cases);
   report("knee lock", cases,
          "worst relative hip angular momentum change " + sci(worst_momentum) +
              ", largest relative kinetic energy change " + sci(worst_gain) +
-             " (smallest loss " + sci(least_loss) + ")");
+             " (negative: every lock loses energy)");
 }
 
 // ---------------------------------------------------------------------------
@@ -321,8 +327,8 @@ TEST(Property, CoefficientAndBodyPathsAgree) {
     const double rhs = (a - b).lpNorm<Eigen::Infinity>() / acc_scale;
     worst_rhs = std::max(worst_rhs, rhs);
     EXPECT_LE(rhs, 1e-13) << a.transpose() << " vs " << b.transpose();
-    const double locked_scale =
-        (std::abs(tau.hip) + g * (cm.coeffs.e + cm.coeffs.d)) / (cm.coeffs.f + cm.coeffs.a + 2 * cm.coeffs.b);
+    const double locked_scale = (std::abs(tau.hip) + g * (cm.coeffs.e + cm.coeffs.d)) /
+                                (cm.coeffs.f + cm.coeffs.a + 2 * cm.coeffs.b);
     const double lk = std::abs(locked_acceleration(cm, s.theta1, tau) -
                                body_locked_acceleration(bm, s.theta1, s.theta1_rate, tau)) /
                       locked_scale;
@@ -347,8 +353,9 @@ TEST(Property, CoefficientAndBodyPathsAgree) {
     const SimResult a = simulate(limb, sc, DynamicsPath::coefficients);
     const SimResult b = simulate(limb, sc, DynamicsPath::bodies);
     const RunDifference d = compare_runs(a, b);
-    ASSERT_TRUE(d.same_events) << to_string(a.status) << " " << a.events.size() << " events vs "
+    EXPECT_TRUE(d.same_events) << to_string(a.status) << " " << a.events.size() << " events vs "
                                << to_string(b.status) << " " << b.events.size();
+    if (!d.same_events) continue;
     events += static_cast<int>(a.events.size());
     EXPECT_LE(d.angle, 1e-10);
     EXPECT_LE(d.event_time, 1e-10);
@@ -358,8 +365,8 @@ TEST(Property, CoefficientAndBodyPathsAgree) {
   }
   EXPECT_GE(events, swings);  // the swings do go through events
   report("two paths", cases + swings,
-         std::to_string(cases) + " states: free q'' off by " + sci(worst_rhs) +
-             ", locked " + sci(worst_locked) + ", unlock kappa'' " + sci(worst_unlock) +
+         std::to_string(cases) + " states: free q'' off by " + sci(worst_rhs) + ", locked " +
+             sci(worst_locked) + ", unlock kappa'' " + sci(worst_unlock) +
              " (relative to forces / smallest eigenvalue of M); " + std::to_string(swings) +
              " swings with " + std::to_string(events) + " events: angles " + sci(worst.angle) +
              " rad, rates " + sci(worst.rate) + " rad/s, event times " + sci(worst.event_time) +
@@ -450,14 +457,16 @@ TEST(Property, ExactFamilyMovesLeaveTheSwingUnchanged) {
       if (!mv.ok) continue;  // no move of that kind found on this limb's links
       (full ? full_cases : kinematic_cases) += 1;
       const Coefficients cm = coefficients(mv.limb);
-      const double res = max_relative_residual(cm, c, full ? MatchLevel::full : MatchLevel::kinematic);
+      const double res =
+          max_relative_residual(cm, c, full ? MatchLevel::full : MatchLevel::kinematic);
       worst_coeff = std::max(worst_coeff, res);
       ASSERT_LE(res, 1e-12) << (full ? "full" : "kinematic") << " move";
       const SimResult r = simulate(mv.limb, sc, DynamicsPath::bodies);
       const RunDifference d = compare_runs(ref, r);
-      ASSERT_TRUE(d.same_events) << (full ? "full" : "kinematic") << " move: "
-                                 << to_string(ref.status) << " " << ref.events.size()
+      EXPECT_TRUE(d.same_events) << (full ? "full" : "kinematic")
+                                 << " move: " << to_string(ref.status) << " " << ref.events.size()
                                  << " events vs " << to_string(r.status) << " " << r.events.size();
+      if (!d.same_events) continue;
       EXPECT_LE(d.angle, 1e-10) << (full ? "full" : "kinematic") << " move";
       EXPECT_LE(d.event_time, 1e-10) << (full ? "full" : "kinematic") << " move";
       worst.angle = std::max(worst.angle, d.angle);
@@ -491,11 +500,13 @@ struct RandomJob {
 
 RandomJob random_job(Rng& rng, int which) {
   RandomJob job;
-  const double step = which % 2 == 0 ? 0.05 : 0.04;
+  // Position grids of 5, 4, 2.5 and 2 cm, each with every match kind.
+  const double steps[4] = {0.05, 0.04, 0.025, 0.02};
+  const double step = steps[(which + which / 4) % 4];
   DesignVector reference;
   for (const bool shank : {false, true}) {
     DesignLink& link = shank ? job.space.shank : job.space.thigh;
-    const int cells = between(rng, 8, 12);
+    const int cells = between(rng, static_cast<int>(0.3 / step), static_cast<int>(0.6 / step));
     link.length = link.fixed.length = cells * step;
     // The reference's masses: the first at p0 cells, the second p1 cells further.
     const int p0 = between(rng, 1, cells / 2), p1 = between(rng, 1, cells - p0);
@@ -520,8 +531,10 @@ RandomJob random_job(Rng& rng, int which) {
       job.options.mass_step = 0.25;
       break;
   }
-  job.objectives = {{ObjectiveKind::min_mass, {}}, {ObjectiveKind::max_mass, {}},
-                    {ObjectiveKind::min_ratio, {}}, {ObjectiveKind::max_ratio, {}},
+  job.objectives = {{ObjectiveKind::min_mass, {}},
+                    {ObjectiveKind::max_mass, {}},
+                    {ObjectiveKind::min_ratio, {}},
+                    {ObjectiveKind::max_ratio, {}},
                     {ObjectiveKind::closest, reference}};
   return job;
 }
@@ -540,8 +553,9 @@ void expect_same_designs(const std::vector<KeptDesign>& a, const std::vector<Kep
 TEST(Property, SearchResultsDoNotDependOnTheThreadCount) {
   if (available_threads() < 2) GTEST_SKIP() << "one core: nothing to compare";
   Rng rng(0x5eed0005);
-  const int cases = 12;
+  const int cases = 16;
   std::uint64_t least = ~0ull, most = 0;
+  int shared = 0;
   for (int i = 0; i < cases; ++i) {
     SCOPED_TRACE("design space " + std::to_string(i));
     RandomJob job = random_job(rng, i);
@@ -549,7 +563,21 @@ TEST(Property, SearchResultsDoNotDependOnTheThreadCount) {
     one.threads = 1;
     two.threads = 2;
     const SearchSummary a = search(job.space, job.target, job.match, one, job.objectives);
-    const SearchSummary b = search(job.space, job.target, job.match, two, job.objectives);
+    // The progress callback runs on the thread that finished a chunk of the
+    // work: it tells whether both threads took a share. On a busy machine
+    // the first thread can finish a small search before the second is
+    // scheduled at all; while only one has reported, it pauses in the
+    // callback (at most 40 times 0.5 ms) to leave the other the chunks.
+    std::set<std::thread::id> workers;
+    int pauses = 0;
+    ProgressCallback progress = [&](double) {
+      workers.insert(std::this_thread::get_id());
+      if (workers.size() < 2 && pauses++ < 40)
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+    };
+    const SearchSummary b =
+        search(job.space, job.target, job.match, two, job.objectives, &progress);
+    shared += workers.size() >= 2;
     ASSERT_EQ(a.threads, 1);
     ASSERT_EQ(b.threads, 2);
     EXPECT_GT(a.solutions, 0u) << "the reference's own design is on the grid";
@@ -569,9 +597,12 @@ TEST(Property, SearchResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(count_solutions(job.space, job.target, job.match, one).solutions, a.solutions);
     EXPECT_EQ(count_solutions(job.space, job.target, job.match, two).solutions, a.solutions);
   }
+  // The comparison means something only where the two threads shared the work.
+  EXPECT_GE(shared, 1);
   report("threads", cases,
          "solutions per space " + std::to_string(least) + " to " + std::to_string(most) +
-             ", identical on 1 and 2 threads");
+             ", identical on 1 and 2 threads; both threads worked in " + std::to_string(shared) +
+             " of the 2-thread searches");
 }
 
 }  // namespace
