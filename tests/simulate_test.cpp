@@ -203,8 +203,8 @@ TEST(Simulate, InelasticContactStopsALockedLeg) {
   EXPECT_EQ(r.status, SimStatus::completed);
 }
 
-// MODEL.md: a frontal impulse on a straight leg's foot below its centre of
-// percussion flexes the knee; with "impulse" the stop lets go.
+// docs/model.md "Foot contact": an impulse that stops a straight leg swinging
+// forward into an obstacle flexes its knee; with "impulse" the stop lets go.
 TEST(Simulate, ImpulseKneeUnlocksOnAFrontalImpact) {
   const SimResult r = simulate(test::sys_h(), toe_off(0.0, KneeImpact::impulse),
                                DynamicsPath::bodies);

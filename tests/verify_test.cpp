@@ -117,9 +117,9 @@ TEST(Verify, VerdictsDoNotDependOnTheThreadCount) {
   }
 }
 
-// MODEL.md "Scale": every term of the passive hybrid swing is homogeneous of
-// degree one in a, b, d, e, f, so a similar design moves like the reference;
-// its joint forces do not (they carry k and s).
+// docs/model.md "Equivalence and scale": every term of the passive hybrid
+// swing is homogeneous of degree one in a, b, d, e, f, so a similar design
+// moves like the reference; its joint forces do not (they carry k and s).
 TEST(Verify, SimilarDesignWithFixedPartsSwingsLikeTheReference) {
   const Limb ref = test::sys_h();
   const Coefficients t = coefficients(ref);

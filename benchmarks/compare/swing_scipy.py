@@ -1,6 +1,6 @@
 """The Sys H swing as a researcher would script it with scipy.
 
-The hybrid swing of MODEL.md: free double pendulum (absolute angles theta1,
+The hybrid swing of docs/model.md: free double pendulum (absolute angles theta1,
 phi from the downward vertical), knee lock when kappa = theta1 - phi reaches 0
 while decreasing (plastic impact conserving angular momentum about the hip),
 the locked 1-DoF pendulum, and unlock when the free equations give

@@ -16,7 +16,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kA = 0, kB = 1, kD = 2, kE = 3, kF = 4, kH = 5, kK = 6, kS = 7;
 
 // Weights (w0, w1, w2) of a thigh or shank free mass in a coefficient, and
-// the fixed parts' constant (MODEL.md "Link moments and the coefficients").
+// the fixed parts' constant (docs/model.md "Link moments and the
+// coefficients").
 CoefficientEquality make_equality(std::size_t c, const LinkMoments& fixed1,
                                   const LinkMoments& fixed2, double l1, double target) {
   CoefficientEquality eq;

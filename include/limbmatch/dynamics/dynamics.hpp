@@ -1,4 +1,4 @@
-// The swing leg's equations of motion on the coefficient path (MODEL.md):
+// The swing leg's equations of motion on the coefficient path (docs/model.md):
 // everything here is computed from the coefficients a..s, plus l1 and l2
 // where geometry needs them, never from the limb's bodies.
 //

@@ -1,6 +1,6 @@
-// The biomechanical coefficients of a limb (MODEL.md "Link moments and the
-// coefficients"): the only combinations of its physical parameters that the
-// swing dynamics, the impacts and the joint forces depend on.
+// The biomechanical coefficients of a limb (docs/model.md "Link moments and
+// the coefficients"): the only combinations of its physical parameters that
+// the swing dynamics, the impacts and the joint forces depend on.
 #pragma once
 
 #include <array>

@@ -1,7 +1,7 @@
-// The impact laws of the hybrid swing (MODEL.md "Events"), as pure functions
-// of the state at the instant of impact: the mass matrix M(q), the velocities
-// q' = (theta1', phi') before, and for a foot impact the surface's normal
-// mapped to joint space, jn = J_foot(q)^T n.
+// The impact laws of the hybrid swing (docs/model.md "Events: the hybrid
+// swing"), as pure functions of the state at the instant of impact: the mass
+// matrix M(q), the velocities q' = (theta1', phi') before, and for a foot
+// impact the surface's normal mapped to joint space, jn = J_foot(q)^T n.
 #pragma once
 
 #include "limbmatch/dynamics/dynamics.hpp"

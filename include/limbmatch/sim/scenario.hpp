@@ -10,7 +10,7 @@
 
 namespace limbmatch {
 
-// Clinical angles (MODEL.md): hip flexion theta1, knee flexion kappa = theta1 - phi.
+// Clinical angles (docs/model.md): hip flexion theta1, knee flexion kappa = theta1 - phi.
 struct InitialState {
   double hip = 0.0;        // hip flexion theta1 [rad], forward positive
   double knee = 0.0;       // knee flexion kappa [rad], >= 0 when the knee lock is on
@@ -20,7 +20,7 @@ struct InitialState {
 
 enum class SurfaceKind { wall, ground, half_plane };
 
-// Whether a locked knee survives a foot impact (MODEL.md "Events").
+// Whether a locked knee survives a foot impact (docs/model.md "Foot contact").
 enum class KneeImpact {
   rigid,    // the lock holds through the impact (1-DoF impact law)
   impulse,  // the impulse decides: it unlocks a knee it would flex

@@ -1,8 +1,8 @@
-// The hybrid swing (MODEL.md "Events"): free double pendulum, knee lock
-// (plastic impact), knee unlock by the complementarity rule, and foot impacts
-// on half-plane surfaces with restitution. Integrated with DOP853 (default,
-// dop853.hpp) or Boost.Odeint's steppers; every event is located by root
-// finding (toms748) on the dense output to 1e-12 s.
+// The hybrid swing (docs/model.md "Events: the hybrid swing"): free double
+// pendulum, knee lock (plastic impact), knee unlock by the complementarity
+// rule, and foot impacts on half-plane surfaces with restitution. Integrated
+// with DOP853 (default, dop853.hpp) or Boost.Odeint's steppers; every event is
+// located by root finding (toms748) on the dense output to 1e-12 s.
 //
 // For repeated runs (parallel verification): build one SwingSystem, share it
 // read-only, give each worker its own SimWorkspace and SimResult; after the
