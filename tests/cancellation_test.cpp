@@ -86,7 +86,7 @@ TEST(Cancellation, SearchPlanningStopsPromptly) {
   SearchJob job = test::load_search_job("problems/sys_h_kinematic.json");
   job.options.method = SearchMethod::grid;
   job.options.position_step = 0.0005;
-  job.options.mass_step = 0.001;
+  job.options.mass_step = 0.1;  // 1.5e18 points: endless, yet within a 64-bit index
   job.options.threads = 2;
   expect_prompt("search (planning)", std::chrono::milliseconds(100), [&](const Cancellation& c) {
     const SearchSummary s =
@@ -117,7 +117,7 @@ TEST(Cancellation, CountStopsPromptly) {
   SearchJob job = test::load_search_job("problems/sys_h_kinematic.json");
   job.options.method = SearchMethod::grid;
   job.options.position_step = 0.0005;
-  job.options.mass_step = 0.001;
+  job.options.mass_step = 0.1;  // 1.5e18 points: endless, yet within a 64-bit index
   job.options.threads = 2;
   expect_prompt("count", std::chrono::milliseconds(100), [&](const Cancellation& c) {
     return count_solutions(job.space, job.target, job.match, job.options, &c).cancelled;

@@ -331,7 +331,7 @@ TEST(RunCli, InterruptedSearchPhaseExitsPromptly) {
   // A grid far too fine to finish: interrupted while it is planned.
   const std::string job = sys_h_job_with(
       [](Json& j) {
-        j["search"] = {{"method", "grid"}, {"position_step", 0.0005}, {"mass_step", 0.001}};
+        j["search"] = {{"method", "grid"}, {"position_step", 0.0005}, {"mass_step", 0.1}};
       },
       "endless");
   const std::string dir = fresh_dir("endless");

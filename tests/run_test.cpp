@@ -35,7 +35,7 @@ TEST(RunJob, RefusesALargeGridWithOneMessageUnlessForced) {
   const GridSize g = grid_size(job);
   EXPECT_EQ(g.points, 3645u);
   EXPECT_FALSE(g.within);
-  for (const char* words : {"3645 points", "roughly", "max_points = 1000", "--force"})
+  for (const char* words : {"3645 points", "roughly", "max_points = 1000", "(RunOptions::force)"})
     EXPECT_NE(g.message.find(words), std::string::npos) << words << " in " << g.message;
   try {
     run_job(job, {});

@@ -4,7 +4,10 @@
 // count_solutions() and refine() refusing invalid arguments at entry; and the
 // regression that five free masses on a link with method "grid" once overran
 // a stack buffer in the enumeration.
+#include <algorithm>
+#include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -61,6 +64,65 @@ TEST(ValidateDesignSpace, OneCasePerRule) {
                             s.shank.fixed.segments = {{1.0, 0.2, -0.1}};
                           }),
                           "shank.fixed.segments[0].inertia_com", ">= 0 kg m^2"));
+}
+
+// Two free masses of one name once gave one column twice in designs.csv and
+// one key for two variables in results.json.
+TEST(ValidateDesignSpace, VariableNamesAreUniqueAndNotEmpty) {
+  DesignSpace s = sys_h_space();
+  s.shank.free[0].name = s.thigh.free[0].name;
+  EXPECT_TRUE(one_problem(validate(s), "shank.free[0].name",
+                          "gives the variable name \"" + s.thigh.free[0].name +
+                              "\", which thigh.free[0].name already has"));
+  s = sys_h_space();
+  s.thigh.free[1].name = position_variable_name(s.thigh.free[0]);  // "m1a" -> "l1a"
+  EXPECT_FALSE(validate(s).empty());
+  s = sys_h_space();
+  s.shank.free[1].name = "";
+  EXPECT_TRUE(one_problem(validate(s), "shank.free[1].name", "must not be empty"));
+}
+
+// A grid of 2^64 points or more once wrapped the 64-bit design index when
+// forced: refused at entry, forced or not.
+TEST(Regression, AGridBeyondA64BitIndexIsRefused) {
+  SearchOptions o;
+  o.method = SearchMethod::grid;
+  o.position_step = 1e-9;
+  o.mass_step = 1e-9;
+  EXPECT_EQ(grid_points(sys_h_space(), {}, o), UINT64_MAX);
+  EXPECT_TRUE(one_problem(refused([&] { search(sys_h_space(), kTarget, {}, o, {}); }, "search"),
+                          "search.position_step", "beyond what a 64-bit design index can number"));
+}
+
+// realize() and the objectives read a design vector as long as the space
+// says: a shorter one was read past its end.
+TEST(EntryChecks, DesignVectorsOfTheWrongLengthAreRefused) {
+  const DesignSpace s = sys_h_space();
+  const DesignVector short_x{4.0, 0.2};
+  EXPECT_THROW(realize(s, short_x), std::invalid_argument);
+  EXPECT_THROW(design_total_mass(s, short_x), std::invalid_argument);
+  EXPECT_THROW(design_mass_ratio(s, short_x), std::invalid_argument);
+  EXPECT_THROW(objective_value(s, {ObjectiveKind::min_mass, {}}, short_x), std::invalid_argument);
+  EXPECT_FALSE(admissible(s, short_x, kTieTolerance));
+  const DesignVector x{4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};
+  EXPECT_THROW(objective_value(s, {ObjectiveKind::closest, {1.0}}, x), std::invalid_argument);
+  try {
+    realize(s, short_x);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "realize: a design vector of 2 values for a space of 8 variables");
+  }
+}
+
+// A report of 100,000 problems was 100,000 lines long.
+TEST(InputErrorReport, ListsTheFirstFiftyProblemsAndCountsTheRest) {
+  std::vector<InputProblem> many;
+  for (int i = 0; i < 100000; ++i) many.push_back({"k" + std::to_string(i), "is not a field"});
+  const InputError e("job.json", many);
+  EXPECT_EQ(e.problems().size(), 100000u);
+  const std::string what = e.what();
+  EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 50);
+  EXPECT_NE(what.find("job.json: ... and 99950 more problems (100000 in all)"), std::string::npos);
+  EXPECT_NE(problems_text(many).find("; ... and 99950 more problems"), std::string::npos);
 }
 
 TEST(ValidateMatch, OneCasePerRule) {
@@ -263,6 +325,12 @@ TEST(EntryChecks, RefineReportsInvalidArgumentsAsAFailedSolve) {
     EXPECT_NE(r.message.find("refine.max_iterations: must be >= 1; got 0"), std::string::npos)
         << r.message;
   }
+  // A solver value outside the enumeration (once passed on to NLopt).
+  const RefineReport bad = refine(sys_h_space(), kTarget, {}, {}, sys_h, static_cast<Solver>(7), {});
+  EXPECT_EQ(bad.status, RefineStatus::failed);
+  EXPECT_NE(bad.message.find("invalid input: solver: not nlopt_slsqp, nlopt_cobyla or ipopt (value 7)"),
+            std::string::npos)
+      << bad.message;
   const RefineReport r = refine(sys_h_space(), kTarget, {}, {ObjectiveKind::closest, {1.0}}, sys_h,
                                 Solver::nlopt_slsqp, {});
   EXPECT_EQ(r.status, RefineStatus::failed);

@@ -42,7 +42,7 @@ std::string short_number(double x) {
 
 }  // namespace
 
-GridSize grid_size(const Job& job) {
+GridSize grid_size(const Job& job, std::string_view force_hint) {
   const SearchJob& s = job.search;
   GridSize g;
   g.points = grid_points(s.space, s.match, s.options);
@@ -53,7 +53,8 @@ GridSize grid_size(const Job& job) {
     g.message = "the grid has " + std::to_string(g.points) + " points (roughly " +
                 short_number(g.estimated_seconds) + " s), more than search.max_points = " +
                 format_number(g.max_points) +
-                "; coarsen the steps, raise max_points, or force the run (--force)";
+                "; coarsen the steps, raise max_points, or force the run (" +
+                std::string(force_hint) + ")";
   return g;
 }
 
@@ -76,7 +77,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   // Validate: one thread count for every phase, and the grid-size check.
   auto t0 = Clock::now();
   report.threads = resolve_threads(options.threads.value_or(s.options.threads));
-  const GridSize grid = grid_size(job);
+  const GridSize grid = grid_size(job, options.force_hint);
   if (!grid.within && !options.force)
     throw InputError(job.source, {{"search.max_points", grid.message}});
   // Where the results go is checked now, not after the search.

@@ -69,6 +69,7 @@ void add_run(CLI::App& app, Action& action) {
       RunOptions options;
       options.threads = threads_override(args->threads);
       options.force = args->force;
+      options.force_hint = "--force";
       options.output_dir = args->out;
       options.progress = terminal_progress(args->quiet);
       options.cancel = &cancel;
@@ -108,7 +109,7 @@ void add_run(CLI::App& app, Action& action) {
     action = [vargs] {
       const Job job = load_job(vargs->job);
       const SearchJob& s = job.search;
-      const GridSize grid = grid_size(job);
+      const GridSize grid = grid_size(job, "--force");
       Json out = {{"valid", true},
                   {"grid_points", grid.points},
                   {"max_points", grid.max_points},

@@ -29,6 +29,7 @@ void add_search(CLI::App& app, Action& action) {
       RunOptions options;
       options.threads = threads_override(*threads);
       options.force = *force;
+      options.force_hint = "--force";
       options.verify = false;
       options.progress = terminal_progress(false);
       options.cancel = &cancel;

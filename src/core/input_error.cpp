@@ -4,13 +4,22 @@ namespace limbmatch {
 
 namespace {
 
+// The line that stands for the problems past kMaxReportedProblems.
+std::string more_line(std::size_t total) {
+  return "... and " + std::to_string(total - kMaxReportedProblems) + " more problems (" +
+         std::to_string(total) + " in all)";
+}
+
 std::string report(const std::string& source, const std::vector<InputProblem>& problems) {
   std::string text;
-  for (const auto& p : problems) {
+  const std::string prefix = source.empty() ? "" : source + ": ";
+  for (std::size_t i = 0; i < problems.size() && i < kMaxReportedProblems; ++i) {
+    const InputProblem& p = problems[i];
     if (!text.empty()) text += '\n';
-    text += source.empty() ? "" : source + ": ";
+    text += prefix;
     text += p.path.empty() ? p.reason : p.path + ": " + p.reason;
   }
+  if (problems.size() > kMaxReportedProblems) text += '\n' + prefix + more_line(problems.size());
   return text;
 }
 
@@ -52,10 +61,12 @@ void throw_if_any(const std::string& source, const std::vector<InputProblem>& pr
 
 std::string problems_text(const std::vector<InputProblem>& problems) {
   std::string text;
-  for (const auto& p : problems) {
+  for (std::size_t i = 0; i < problems.size() && i < kMaxReportedProblems; ++i) {
+    const InputProblem& p = problems[i];
     if (!text.empty()) text += "; ";
     text += p.path.empty() ? p.reason : p.path + ": " + p.reason;
   }
+  if (problems.size() > kMaxReportedProblems) text += "; " + more_line(problems.size());
   return text;
 }
 

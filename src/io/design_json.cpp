@@ -2,16 +2,6 @@
 
 namespace limbmatch {
 
-std::string position_variable_name(const FreeMass& fm) {
-  std::string out = fm.name;
-  if (out.size() > 1 && out[0] == 'm') {
-    out[0] = 'l';
-    return out;
-  }
-  out.append(fm.anchor == PositionAnchor::previous ? "_offset" : "_position");
-  return out;
-}
-
 namespace {
 
 Json coefficients_json(const CoefficientArray& v) {

@@ -1,8 +1,20 @@
 #include "limbmatch/search/design_space.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace limbmatch {
+
+std::string position_variable_name(const FreeMass& fm) {
+  std::string out = fm.name;
+  if (out.size() > 1 && out[0] == 'm') {
+    out[0] = 'l';
+    return out;
+  }
+  out.append(fm.anchor == PositionAnchor::previous ? "_offset" : "_position");
+  return out;
+}
 
 std::vector<double> absolute_positions(const DesignLink& link, const double* vars) {
   std::vector<double> out(link.free.size());
@@ -39,9 +51,19 @@ bool link_admissible(const DesignLink& link, const double* vars, double tie) {
   return true;
 }
 
+// A vector of another space's length would be read past its end: refused
+// (a programming error of the caller's, not bad input).
+void require_size(const DesignSpace& space, const DesignVector& x, const char* what) {
+  if (x.size() != space.variable_count())
+    throw std::invalid_argument(std::string(what) + ": a design vector of " +
+                                std::to_string(x.size()) + " values for a space of " +
+                                std::to_string(space.variable_count()) + " variables");
+}
+
 }  // namespace
 
 Limb realize(const DesignSpace& space, const DesignVector& x) {
+  require_size(space, x, "realize");
   const double* v = x.data();
   Limb limb;
   limb.thigh = realize_link(space.thigh, v);
@@ -77,11 +99,13 @@ double link_mass(const DesignLink& link, const double* vars) {
 }  // namespace
 
 double design_total_mass(const DesignSpace& space, const DesignVector& x) {
+  require_size(space, x, "design_total_mass");
   return link_mass(space.thigh, x.data()) +
          link_mass(space.shank, x.data() + 2 * space.thigh.free.size());
 }
 
 double design_mass_ratio(const DesignSpace& space, const DesignVector& x) {
+  require_size(space, x, "design_mass_ratio");
   return link_mass(space.thigh, x.data()) /
          link_mass(space.shank, x.data() + 2 * space.thigh.free.size());
 }
@@ -93,6 +117,8 @@ double objective_value(const DesignSpace& space, const Objective& obj, const Des
     case ObjectiveKind::min_ratio: return design_mass_ratio(space, x);
     case ObjectiveKind::max_ratio: return -design_mass_ratio(space, x);
     case ObjectiveKind::closest: {
+      require_size(space, x, "objective_value");
+      require_size(space, obj.target, "objective_value (the closest objective's target)");
       // Squared distance, each variable relative to its range's width.
       double d2 = 0.0;
       std::size_t i = 0;

@@ -93,6 +93,11 @@ RefineReport refine(const DesignSpace& space, const Coefficients& target, const 
   r.start = start;
   r.x = start;
   // Invalid arguments are a failed status too (the no-throw contract).
+  if (solver != Solver::nlopt_slsqp && solver != Solver::nlopt_cobyla && solver != Solver::ipopt) {
+    r.message = "invalid input: solver: not nlopt_slsqp, nlopt_cobyla or ipopt (value " +
+                std::to_string(static_cast<int>(solver)) + ")";
+    return r;
+  }
   if (const auto problems = validate_refine(space, match, objective, options); !problems.empty()) {
     r.message = "invalid input: " + problems_text(problems);
     return r;

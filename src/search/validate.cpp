@@ -1,6 +1,7 @@
 #include "limbmatch/search/validate.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -9,6 +10,7 @@
 #include "limbmatch/core/format.hpp"
 #include "limbmatch/model/coefficients.hpp"
 #include "limbmatch/model/validate.hpp"
+#include "limbmatch/search/search.hpp"
 
 namespace limbmatch {
 
@@ -63,6 +65,27 @@ std::vector<InputProblem> validate(const DesignSpace& space) {
   link.clear();
   validate_link(space.shank, link);
   append_problems(out, "shank", link);
+  // Reports key designs' variables by name: each must be one variable's.
+  std::vector<std::pair<std::string, std::string>> seen;  // name, where
+  for (const auto& [key, dl] : {std::pair{"thigh", &space.thigh}, std::pair{"shank", &space.shank}})
+    for (std::size_t i = 0; i < dl->free.size(); ++i) {
+      const FreeMass& fm = dl->free[i];
+      const std::string at = index_path(std::string(key) + ".free", i) + ".name";
+      if (fm.name.empty()) {
+        out.push_back({at, "must not be empty"});
+        continue;
+      }
+      for (const std::string& name : {fm.name, position_variable_name(fm)}) {
+        const auto clash = std::find_if(seen.begin(), seen.end(),
+                                        [&](const auto& s) { return s.first == name; });
+        if (clash != seen.end()) {  // one problem per mass
+          out.push_back({at, "\"" + fm.name + "\" gives the variable name \"" + name +
+                                 "\", which " + clash->second + " already has"});
+          break;
+        }
+        seen.emplace_back(name, at);
+      }
+    }
   return out;
 }
 
@@ -145,6 +168,12 @@ std::vector<InputProblem> validate_search(const DesignSpace& space, const MatchS
     out.push_back({"search.solve", "the similar level is searched with solve = \"masses\" only"});
   if (o.method == SearchMethod::grid && match.level == MatchLevel::similar)
     out.push_back({"search.method", "the similar level is searched by method \"eliminate\" only"});
+  // A design's grid index is 64 bits: a grid it cannot number is refused
+  // even when forced (grid_points saturates there).
+  if (out.empty() && grid_points(space, match, o) == UINT64_MAX)
+    out.push_back({"search.position_step",
+                   "with mass_step, gives a grid of 2^64 points or more, beyond what a 64-bit "
+                   "design index can number; coarsen the steps"});
   return out;
 }
 

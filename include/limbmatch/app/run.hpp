@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,7 +51,9 @@ struct GridSize {
   std::string message;             // when not within: why the run is refused and what to do
 };
 
-GridSize grid_size(const Job& job);
+// `force_hint` is how the caller's user forces a run, quoted in the
+// message (the command line's "--force", a service's request field).
+GridSize grid_size(const Job& job, std::string_view force_hint = "RunOptions::force");
 
 struct RunOptions {
   // Worker threads for every phase: 0 = all cores; absent = the job's
@@ -66,6 +69,9 @@ struct RunOptions {
   // (serialised). May be empty.
   std::function<void(const std::string& phase, double fraction)> progress;
   const Cancellation* cancel = nullptr;  // null = never cancelled
+  // How `force` is given where the user is, for the grid-size refusal's
+  // message (the command line: "--force").
+  std::string force_hint = "RunOptions::force";
 };
 
 struct RunReport {

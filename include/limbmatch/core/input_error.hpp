@@ -18,8 +18,12 @@ struct InputProblem {
   std::string reason;  // what is wrong, with the value found
 };
 
+// A report lists at most this many problems, then how many more there are
+// (a document of 100,000 unknown keys gets 51 lines, not 100,000).
+inline constexpr std::size_t kMaxReportedProblems = 50;
+
 // Bad input: carries every problem found. what() is a printable report, one
-// "source: path: reason" line per problem. The source is a file name, the
+// "source: path: reason" line per problem (the first kMaxReportedProblems). The source is a file name, the
 // short name of the API that refused its arguments ("search"), or empty.
 class InputError : public std::runtime_error {
  public:
@@ -52,7 +56,8 @@ void append_problems(std::vector<InputProblem>& out, std::string_view prefix,
 // Throws InputError(source, problems) unless there are none.
 void throw_if_any(const std::string& source, const std::vector<InputProblem>& problems);
 
-// The problems as one line, "path: reason; path: reason" (for a status message).
+// The problems as one line, "path: reason; path: reason" (for a status
+// message), the first kMaxReportedProblems of them.
 std::string problems_text(const std::vector<InputProblem>& problems);
 
 }  // namespace limbmatch

@@ -12,9 +12,6 @@
 
 namespace limbmatch {
 
-// Name of a free mass's position variable: "m1a" -> "l1a", otherwise
-// name + "_position" or name + "_offset".
-std::string position_variable_name(const FreeMass& fm);
 
 // One design: its variables by name, absolute positions, total mass, mass
 // ratio, lambda, coefficients, relative residuals (against lambda x target

@@ -54,8 +54,15 @@ struct MatchSpec {
 };
 
 // Design variables, in the order: thigh's free masses then the shank's, each
-// as (mass [kg], position variable [m]).
+// as (mass [kg], position variable [m]). The functions below that take one
+// throw std::invalid_argument for a vector whose length is not the space's
+// variable_count() (admissible() returns false).
 using DesignVector = std::vector<double>;
+
+// Name of a free mass's position variable: "m1a" -> "l1a", otherwise
+// name + "_position" or name + "_offset". A design's variable names (its
+// masses' and these) are unique (validate(DesignSpace)): reports key by them.
+std::string position_variable_name(const FreeMass& fm);
 
 // Absolute positions (from the proximal joint) of a link's free masses.
 std::vector<double> absolute_positions(const DesignLink& link, const double* vars);
