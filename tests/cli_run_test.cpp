@@ -79,6 +79,37 @@ TEST_P(ShippedJob, RunsAndWritesConformingResults) {
   EXPECT_TRUE(fs::exists(dir + "/trajectory_reference_scenario0.csv"));
   for (const auto& entry : fs::directory_iterator(dir))
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  // No reported value outside its range: masses and position variables in
+  // their ranges, absolute positions on their links (exactly: values within
+  // the tie tolerance are reported snapped onto the bound).
+  auto within_bounds = [&](const Json& d, const std::string& where) {
+    for (const char* link : {"thigh", "shank"}) {
+      const Json& l = res["job"]["design"][link];
+      const double length = l["length"].get<double>();
+      for (const Json& fm : l["free"]) {
+        const std::string name = fm["name"].get<std::string>();
+        const double m = d["variables"][name].get<double>();
+        EXPECT_TRUE(m >= fm["mass"][0].get<double>() && m <= fm["mass"][1].get<double>())
+            << GetParam() << " " << where << " " << name << " = " << m;
+        const double p = d["positions"][name].get<double>();
+        EXPECT_TRUE(p >= 0.0 && p <= length) << GetParam() << " " << where << " " << name << " at " << p;
+        const Json& range = fm.contains("offset") ? fm["offset"] : fm["position"];
+        for (const auto& [key, v] : d["variables"].items())
+          if (key != name && key.size() > 1 && name.size() > 1 && key[0] == 'l' &&
+              key.substr(1) == name.substr(1)) {
+            const double x = v.get<double>();
+            EXPECT_TRUE(x >= range[0].get<double>() && x <= range[1].get<double>())
+                << GetParam() << " " << where << " " << key << " = " << x;
+          }
+      }
+    }
+  };
+  for (const auto& d : res["designs"]) within_bounds(d, d["label"].get<std::string>());
+  for (const auto& d : res["search"]["pareto"]) within_bounds(d, "pareto");
+  // Pareto members are distinct designs.
+  const Json& pareto = res["search"]["pareto"];
+  for (std::size_t i = 1; i < pareto.size(); ++i)
+    EXPECT_NE(pareto[i]["variables"], pareto[i - 1]["variables"]) << GetParam() << " pareto " << i;
   // One set: the manifest names every file, checks, and carries the run id.
   EXPECT_EQ(validate_with_schema("schema/manifest.schema.json", dir + "/manifest.json"), 0);
   std::string run_id;
@@ -110,6 +141,7 @@ TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
     r["search"].erase("seconds");
     for (auto& d : r["designs"])
       if (d.contains("solver")) d["solver"].erase("seconds");
+    for (auto& u : r["unconverged_refinements"]) u.erase("seconds");
     return r;
   };
   const std::string job = source_path("problems/sys_h_similar_socket.json");

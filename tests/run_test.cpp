@@ -12,6 +12,7 @@
 
 #include "limbmatch/app/results.hpp"
 #include "limbmatch/io/design_json.hpp"
+#include "limbmatch/io/limb_json.hpp"
 #include "limbmatch/io/output_files.hpp"
 #include "test_support.hpp"
 
@@ -174,7 +175,7 @@ TEST(RunJob, SearchDocumentIsTheSummaryAndTheSolves) {
   write_search_json(out, job, r);
   const Json j = Json::parse(out.str());
   Json expected = search_summary_json(job.search.space, job.search.target, job.search.match,
-                                      r.summary);
+                                      r.summary, total_mass(job.search.reference));
   Json without_refine = j;
   without_refine.erase("refine");
   EXPECT_EQ(without_refine, expected);
@@ -183,6 +184,63 @@ TEST(RunJob, SearchDocumentIsTheSummaryAndTheSolves) {
     EXPECT_EQ(o["solves"].size(), 2u * job.search.refine.solvers.size());
     for (const auto& s : o["solves"]) EXPECT_TRUE(s["start_index"].is_number());
   }
+}
+
+// The answer per objective: a converged refinement that beats the grid
+// (Sys H kinematic: 9.835 kg against the grid's 9.875 kg), the grid's best
+// beside it; the trajectories are the answer's.
+TEST(RunJob, TheAnswerIsTheBestRefinedDesignWithTheGridsBeside) {
+  Job job = sys_h_job();
+  job.verify.enabled = false;
+  const RunReport r = run_job(job, {});
+  ASSERT_EQ(r.headlines.size(), job.search.objectives.size());
+  const Headline& h = r.headlines[0];
+  ASSERT_EQ(h.objective.kind, ObjectiveKind::min_mass);
+  ASSERT_NE(h.best, Headline::none);
+  ASSERT_NE(h.grid, Headline::none);
+  EXPECT_EQ(r.designs[h.grid].label, "best:min_mass");
+  EXPECT_EQ(r.designs[h.best].origin, "refine");
+  EXPECT_LT(h.value, h.grid_value - 1e-3);
+  // No reported design of the objective is better than the answer.
+  for (const ReportedDesign& d : r.designs)
+    EXPECT_GE(objective_value(job.search.space, h.objective, d.design.x), h.value - 1e-12) << d.label;
+  const Json j = results_json(job, r);
+  ASSERT_EQ(j["best"].size(), job.search.objectives.size());
+  EXPECT_EQ(j["best"][0]["label"], r.designs[h.best].label);
+  EXPECT_EQ(j["best"][0]["grid"]["label"], "best:min_mass");
+  const double healthy = total_mass(job.search.reference);
+  EXPECT_DOUBLE_EQ(j["best"][0]["saving"]["kg"].get<double>(),
+                   healthy - r.designs[h.best].design.total_mass);
+}
+
+// Fixed parts carry roles: the prosthesis's mass is the total less the
+// residual limb's; the design's limb object lists the fixed parts with their
+// roles and reads back as a limb with the design's coefficients.
+TEST(RunJob, ProsthesisMassLeavesTheResidualLimbOut) {
+  Job job;
+  job.source = "transfemoral_winter.json";
+  job.search = test::load_search_job("problems/transfemoral_winter.json");
+  ASSERT_EQ(job.search.space.thigh.segment_roles.size(), 1u);
+  EXPECT_EQ(job.search.space.thigh.segment_roles[0], PartRole::residual_limb);
+  EXPECT_EQ(residual_limb_mass(job.search.space.thigh), 3.0);
+  EXPECT_EQ(residual_limb_mass(job.search.space.shank), 0.0);
+  job.verify.enabled = false;
+  job.search.refine_enabled = false;
+  const RunReport r = run_job(job, {});
+  ASSERT_FALSE(r.designs.empty());
+  const ReportedDesign& d = r.designs[0];
+  EXPECT_DOUBLE_EQ(design_prosthesis_mass(job.search.space, d.design.x), d.design.total_mass - 3.0);
+  const Json dj = design_json(job.search.space, job.search.target, job.search.match, d.design,
+                              total_mass(job.search.reference));
+  EXPECT_DOUBLE_EQ(dj["prosthesis_mass"].get<double>(), d.design.total_mass - 3.0);
+  EXPECT_EQ(dj["limb"]["thigh"]["segments"][0]["role"], "residual_limb");
+  EXPECT_FALSE(dj["limb"]["thigh"]["masses"][0].contains("role"));  // the socket: prosthesis
+  Diagnostics diag;
+  const Limb back = parse_limb(dj["limb"], "", diag);
+  ASSERT_TRUE(diag.problems().empty());
+  const auto want = to_array(coefficients(realize(job.search.space, d.design.x)));
+  const auto got = to_array(coefficients(back));
+  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_DOUBLE_EQ(got[k], want[k]) << k;
 }
 
 // A cancellation while the results are written, at each file: the run

@@ -55,8 +55,38 @@ Json verification_json(const Verification& v, MatchLevel level) {
 
 namespace {
 
+// The answer per objective: the best design's label and figures, the grid's
+// best beside it.
+Json headlines_json(const Job& job, const RunReport& report) {
+  const SearchJob& s = job.search;
+  const double healthy = total_mass(s.reference);
+  Json out = Json::array();
+  for (const Headline& h : report.headlines) {
+    Json j;
+    j["objective"] = h.objective.name();
+    j["found"] = h.best != Headline::none;
+    if (h.best != Headline::none) {
+      const ReportedDesign& d = report.designs[h.best];
+      j["label"] = d.label;
+      j["origin"] = d.origin;
+      j["value"] = h.value;
+      j["total_mass"] = d.design.total_mass;
+      j["prosthesis_mass"] = design_prosthesis_mass(s.space, d.design.x);
+      if (healthy > 0.0)
+        j["saving"] = {{"kg", healthy - d.design.total_mass},
+                       {"percent", 100.0 * (healthy - d.design.total_mass) / healthy}};
+      if (d.verification) j["verified"] = d.verification->verified;
+    }
+    if (h.grid != Headline::none)
+      j["grid"] = {{"label", report.designs[h.grid].label}, {"value", h.grid_value},
+                   {"total_mass", report.designs[h.grid].design.total_mass}};
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 Json reported_design_json(const SearchJob& s, const ReportedDesign& d) {
-  Json dj = design_json(s.space, s.target, s.match, d.design);
+  Json dj = design_json(s.space, s.target, s.match, d.design, total_mass(s.reference));
   dj["label"] = d.label;
   dj["origin"] = d.origin;
   if (d.refine) {
@@ -72,7 +102,7 @@ Json reported_design_json(const SearchJob& s, const ReportedDesign& d) {
 Json summary_without_pareto(const SearchJob& s, const SearchSummary& summary) {
   SearchSummary head = summary;
   head.pareto.clear();
-  return search_summary_json(s.space, s.target, s.match, head);
+  return search_summary_json(s.space, s.target, s.match, head, total_mass(s.reference));
 }
 
 // results.json without its large arrays (`designs` and `search.pareto`
@@ -99,6 +129,7 @@ Json results_head(const Job& job, const RunReport& report) {
   Json coeffs = Json::object();
   for (std::size_t i = 0; i < kCoefficientCount; ++i) coeffs[std::string(kCoefficientNames[i])] = target[i];
   j["reference_coefficients"] = coeffs;
+  j["best"] = headlines_json(job, report);
   j["search"] = summary_without_pareto(s, report.summary);
   j["search"].erase("threads");  // threads_used
   j["designs"] = Json::array();
@@ -115,7 +146,8 @@ Json results_head(const Job& job, const RunReport& report) {
 
 void write_pareto(JsonWriter& w, const SearchJob& s, const SearchSummary& summary) {
   w.begin_array();
-  for (const KeptDesign& d : summary.pareto) w.value(design_json(s.space, s.target, s.match, d));
+  for (const KeptDesign& d : summary.pareto)
+    w.value(design_json(s.space, s.target, s.match, d, total_mass(s.reference)));
   w.end_array();
 }
 
@@ -140,7 +172,7 @@ Json results_json(const Job& job, const RunReport& report) {
   const SearchJob& s = job.search;
   Json j = results_head(job, report);
   for (const KeptDesign& d : report.summary.pareto)
-    j["search"]["pareto"].push_back(design_json(s.space, s.target, s.match, d));
+    j["search"]["pareto"].push_back(design_json(s.space, s.target, s.match, d, total_mass(s.reference)));
   for (const ReportedDesign& d : report.designs) j["designs"].push_back(reported_design_json(s, d));
   return j;
 }
@@ -247,7 +279,7 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
   OutputSet set(dir, report.run_id.empty() ? new_run_id() : report.run_id, cancel);
   const bool trajectories = job.output.trajectories && !report.reference_runs.empty();
   std::size_t best = 0;
-  for (const ReportedDesign& d : report.designs) best += d.label.rfind("best:", 0) == 0 ? 1 : 0;
+  for (const Headline& h : report.headlines) best += h.best != Headline::none ? 1 : 0;
   // Progress in files staged (the trajectories' simulations are most of the work).
   const double files = (job.output.designs_csv ? 1.0 : 0.0) + 1.0 +
                        (trajectories ? double(job.verify.scenarios.size() * (1 + best)) : 0.0);
@@ -269,12 +301,14 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
       set.add("trajectory_reference" + suffix,
               [&](std::ostream& os) { write_samples_csv(os, reference); });
       step();
-      for (const ReportedDesign& d : report.designs) {
-        if (d.label.rfind("best:", 0) != 0) continue;
+      // Each objective's answer (refined when refinement beat the grid).
+      for (const Headline& h : report.headlines) {
+        if (h.best == Headline::none) continue;
+        const ReportedDesign& d = report.designs[h.best];
         const SimResult r = simulate(realize(s.space, d.design.x), job.verify.scenarios[k],
                                      job.verify.path, cancel);
         if (r.status == SimStatus::cancelled) throw WriteCancelled();
-        set.add("trajectory_" + d.label.substr(5) + suffix,
+        set.add("trajectory_" + h.objective.name() + suffix,
                 [&](std::ostream& os) { write_samples_csv(os, r.samples); });
         step();
       }

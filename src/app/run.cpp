@@ -63,6 +63,35 @@ std::string refinement_label(const Objective& objective, const RefineSolve& solv
          std::to_string(solve.start);
 }
 
+std::vector<Headline> headlines(const SearchJob& job, const RunReport& report) {
+  std::vector<Headline> out;
+  for (const Objective& objective : job.objectives) {
+    Headline h;
+    h.objective = objective;
+    const std::string name = objective.name();
+    const std::string refined = "refined:" + name + ":";
+    for (std::size_t i = 0; i < report.designs.size(); ++i) {
+      const ReportedDesign& d = report.designs[i];
+      const bool grid = d.label == "best:" + name;
+      if (!grid && d.label.rfind(refined, 0) != 0) continue;
+      const double v = objective_value(job.space, objective, d.design.x);
+      if (grid) {
+        h.grid = i;
+        h.grid_value = v;
+      }
+      // A refinement must beat the grid by more than round-off to be the
+      // answer; among equals the first reported (the grid's) stays.
+      const double margin = 1e-12 * std::max(1.0, std::abs(v));
+      if (h.best == Headline::none || v < h.value - margin) {
+        h.best = i;
+        h.value = v;
+      }
+    }
+    out.push_back(h);
+  }
+  return out;
+}
+
 RunReport run_job(const Job& job, const RunOptions& options) {
   RunReport report;
   report.run_id = new_run_id();
@@ -130,6 +159,8 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     }
     report.finished.push_back("refine");
   }
+
+  report.headlines = headlines(s, report);
 
   // Verification of every reported design against the reference.
   if (options.verify && job.verify.enabled && !report.designs.empty()) {

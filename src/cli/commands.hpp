@@ -32,5 +32,8 @@ std::function<void(const std::string&, double)> terminal_progress(bool quiet);
 void finish_progress(bool quiet);
 // "search, refine", or "nothing".
 std::string finished_phases(const RunReport& report);
+// One line per objective: the answer's masses, its saving against the
+// healthy leg, its label and the grid's best when refinement beat it.
+std::vector<std::string> answer_lines(const Job& job, const RunReport& report);
 
 }  // namespace limbmatch::cli

@@ -2,6 +2,7 @@
 // `limbmatch validate JOB` (check a job and say how large its grid is).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -25,6 +26,13 @@ std::optional<int> threads_override(int threads) {
 
 namespace {
 
+// Four significant digits, for the summary lines.
+std::string format_number_short(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", x);
+  return text;
+}
+
 bool show_progress(bool quiet) { return !quiet && ::isatty(STDERR_FILENO); }
 
 }  // namespace
@@ -39,6 +47,37 @@ std::function<void(const std::string&, double)> terminal_progress(bool quiet) {
 
 void finish_progress(bool quiet) {
   if (show_progress(quiet)) std::fprintf(stderr, "\r%-20s\r", "");
+}
+
+std::vector<std::string> answer_lines(const Job& job, const RunReport& report) {
+  std::vector<std::string> out;
+  const double healthy = total_mass(job.search.reference);
+  for (const Headline& h : report.headlines) {
+    std::string line = h.objective.name() + ": ";
+    if (h.best == Headline::none) {
+      out.push_back(line + "no design");
+      continue;
+    }
+    const ReportedDesign& d = report.designs[h.best];
+    const double prosthesis = design_prosthesis_mass(job.search.space, d.design.x);
+    line += format_number_short(d.design.total_mass) + " kg in all, prosthesis " +
+            format_number_short(prosthesis) + " kg";
+    if (healthy > 0.0) {
+      const double saving = healthy - d.design.total_mass;
+      if (std::abs(saving) <= 1e-9 * healthy)
+        line += ", the healthy leg's mass";
+      else
+        line += ", " + format_number_short(std::abs(saving)) + " kg (" +
+                format_number_short(100.0 * std::abs(saving) / healthy) + " %) " +
+                (saving >= 0.0 ? "lighter" : "heavier") + " than the healthy leg";
+    }
+    line += " [" + d.label;
+    if (h.grid != Headline::none && h.grid != h.best)
+      line += "; grid best " + format_number_short(report.designs[h.grid].design.total_mass) + " kg";
+    line += "]";
+    out.push_back(std::move(line));
+  }
+  return out;
 }
 
 std::string finished_phases(const RunReport& report) {
@@ -92,11 +131,13 @@ void add_run(CLI::App& app, Action& action) {
       std::size_t verified = 0, checked = 0;
       for (const auto& d : report.designs)
         if (d.verification) ++checked, verified += d.verification->verified ? 1 : 0;
-      if (!args->quiet)
+      if (!args->quiet) {
         std::cerr << "limbmatch: " << report.summary.solutions << " solutions in "
                   << report.summary.points << " grid points; " << verified << " of " << checked
                   << " reported designs verified; wrote " << report.files.size() << " files to "
                   << args->out << '\n';
+        for (const std::string& line : answer_lines(job, report)) std::cerr << "  " << line << '\n';
+      }
       return 0;
     };
   });

@@ -1,5 +1,9 @@
 #include "limbmatch/io/design_json.hpp"
 
+#include <cmath>
+
+#include "limbmatch/io/limb_json.hpp"
+
 namespace limbmatch {
 
 namespace {
@@ -12,8 +16,14 @@ Json coefficients_json(const CoefficientArray& v) {
 
 }  // namespace
 
+Json design_limb_json(const DesignSpace& space, const DesignVector& x) {
+  const Limb limb = realize(space, x);
+  return {{"thigh", link_to_json(limb.thigh, space.thigh.mass_roles, space.thigh.segment_roles)},
+          {"shank", link_to_json(limb.shank, space.shank.mass_roles, space.shank.segment_roles)}};
+}
+
 Json design_json(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
-                 const KeptDesign& design) {
+                 const KeptDesign& design, double healthy_mass) {
   Json j;
   j["index"] = design.index;
   Json vars = Json::object(), pos = Json::object();
@@ -31,6 +41,10 @@ Json design_json(const DesignSpace& space, const Coefficients& target, const Mat
   j["variables"] = vars;
   j["positions"] = pos;
   j["total_mass"] = design.total_mass;
+  j["prosthesis_mass"] = design_prosthesis_mass(space, design.x);
+  if (!std::isnan(healthy_mass) && healthy_mass > 0.0)
+    j["saving"] = {{"kg", healthy_mass - design.total_mass},
+                   {"percent", 100.0 * (healthy_mass - design.total_mass) / healthy_mass}};
   j["mass_ratio"] = design.mass_ratio;
   j["lambda"] = design.lambda;
   const Coefficients c = coefficients(realize(space, design.x));
@@ -40,6 +54,7 @@ Json design_json(const DesignSpace& space, const Coefficients& target, const Mat
     for (std::size_t k = 0; k < 5; ++k) scaled[k] *= design.lambda;
   j["residuals"] = coefficients_json(relative_residuals(c, from_array(scaled)));
   j["max_residual"] = max_relative_residual(c, target, match.level, design.lambda);
+  j["limb"] = design_limb_json(space, design.x);
   return j;
 }
 
@@ -70,7 +85,7 @@ Json refine_report_json(const DesignSpace& space, const RefineReport& r) {
 }
 
 Json search_summary_json(const DesignSpace& space, const Coefficients& target,
-                         const MatchSpec& match, const SearchSummary& s) {
+                         const MatchSpec& match, const SearchSummary& s, double healthy_mass) {
   Json j;
   j["level"] = std::string(to_string(s.level));
   j["method"] = to_string(s.method);
@@ -88,14 +103,16 @@ Json search_summary_json(const DesignSpace& space, const Coefficients& target,
     o["found"] = b.found;
     if (b.found) {
       o["value"] = b.value;
-      o["design"] = design_json(space, target, match, b.design);
+      o["design"] = design_json(space, target, match, b.design, healthy_mass);
     }
     j["best"].push_back(o);
   }
   j["pareto"] = Json::array();
-  for (const auto& d : s.pareto) j["pareto"].push_back(design_json(space, target, match, d));
+  for (const auto& d : s.pareto)
+    j["pareto"].push_back(design_json(space, target, match, d, healthy_mass));
   j["sample"] = Json::array();
-  for (const auto& d : s.sample) j["sample"].push_back(design_json(space, target, match, d));
+  for (const auto& d : s.sample)
+    j["sample"].push_back(design_json(space, target, match, d, healthy_mass));
   return j;
 }
 

@@ -46,8 +46,8 @@ OutputOptions parse_output(const Json* j, const std::string& path, Diagnostics& 
   return o;
 }
 
-Json link_parts_json(const Link& link) {
-  Json j = link_to_json(link);
+Json link_parts_json(const DesignLink& link) {
+  Json j = link_to_json(link.fixed, link.mass_roles, link.segment_roles);
   j.erase("length");
   return j;
 }
@@ -57,7 +57,7 @@ Json design_space_json(const DesignSpace& space) {
   for (auto [name, link] : {std::pair{"thigh", &space.thigh}, std::pair{"shank", &space.shank}}) {
     Json l;
     l["length"] = link->length;
-    l["fixed"] = link_parts_json(link->fixed);
+    l["fixed"] = link_parts_json(*link);
     l["free"] = Json::array();
     for (const FreeMass& fm : link->free) {
       const char* key = fm.anchor == PositionAnchor::previous ? "offset" : "position";

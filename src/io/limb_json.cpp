@@ -7,8 +7,20 @@ namespace limbmatch {
 
 namespace {
 
-PointMass read_point_mass(const Json& j, const std::string& path, Diagnostics& diag) {
+PartRole read_role(ObjectReader& r) {
+  return r.choice("role", {"prosthesis", "residual_limb"}, "prosthesis") == "residual_limb"
+             ? PartRole::residual_limb
+             : PartRole::prosthesis;
+}
+
+void put_role(std::vector<PartRole>* roles, PartRole role) {
+  if (roles) roles->push_back(role);
+}
+
+PointMass read_point_mass(const Json& j, const std::string& path, Diagnostics& diag,
+                          std::vector<PartRole>* roles) {
   ObjectReader r(j, path, diag);
+  put_role(roles, read_role(r));
   PointMass p;
   p.mass = r.number("mass");
   p.position = r.number("position");
@@ -18,8 +30,10 @@ PointMass read_point_mass(const Json& j, const std::string& path, Diagnostics& d
 
 // A segment; one given by its inertia about the proximal joint is converted,
 // and that JSON-only form checked here (validate() sees only inertia_com).
-Segment read_segment(const Json& j, const std::string& path, Diagnostics& diag) {
+Segment read_segment(const Json& j, const std::string& path, Diagnostics& diag,
+                     std::vector<PartRole>* roles) {
   ObjectReader r(j, path, diag);
+  put_role(roles, read_role(r));
   const double mass = r.number("mass");
   const double com = r.number("com");
   const auto inertia_com = r.optional_number("inertia_com");
@@ -42,8 +56,10 @@ Segment read_segment(const Json& j, const std::string& path, Diagnostics& diag) 
 
 // A cone is a JSON-only form of a segment: its own fields and where it
 // starts are checked here, the segment it becomes by validate().
-Segment read_cone(const Json& j, const std::string& path, double length, Diagnostics& diag) {
+Segment read_cone(const Json& j, const std::string& path, double length, Diagnostics& diag,
+                  std::vector<PartRole>* roles) {
   ObjectReader r(j, path, diag);
+  put_role(roles, read_role(r));
   TruncatedCone cone;
   cone.length = r.number("length");
   cone.radius_proximal = r.number("radius_proximal");
@@ -65,23 +81,24 @@ Segment read_cone(const Json& j, const std::string& path, double length, Diagnos
 
 }  // namespace
 
-Link read_link(const Json& j, const std::string& path, Diagnostics& diag) {
+Link read_link(const Json& j, const std::string& path, Diagnostics& diag,
+               std::vector<PartRole>* mass_roles, std::vector<PartRole>* segment_roles) {
   ObjectReader r(j, path, diag);
   Link link;
   link.length = r.number("length");
   if (const Json* masses = r.array("masses", false))
     for (std::size_t i = 0; i < masses->size(); ++i)
-      link.masses.push_back(read_point_mass((*masses)[i], index_path(r.path("masses"), i), diag));
+      link.masses.push_back(read_point_mass((*masses)[i], index_path(r.path("masses"), i), diag, mass_roles));
   if (const Json* segments = r.array("segments", false))
     for (std::size_t i = 0; i < segments->size(); ++i)
-      link.segments.push_back(read_segment((*segments)[i], index_path(r.path("segments"), i), diag));
+      link.segments.push_back(read_segment((*segments)[i], index_path(r.path("segments"), i), diag, segment_roles));
   if (const Json* cones = r.array("cones", false))
     for (std::size_t i = 0; i < cones->size(); ++i) {
       // The cone's segment follows the JSON segments; its problems are the cone's.
       diag.alias(index_path(r.path("segments"), link.segments.size()),
                  index_path(r.path("cones"), i), true);
       link.segments.push_back(
-          read_cone((*cones)[i], index_path(r.path("cones"), i), link.length, diag));
+          read_cone((*cones)[i], index_path(r.path("cones"), i), link.length, diag, segment_roles));
     }
   r.finish();
   return link;
@@ -181,6 +198,16 @@ Json link_to_json(const Link& link) {
     for (const auto& s : link.segments)
       j["segments"].push_back({{"mass", s.mass}, {"com", s.com}, {"inertia_com", s.inertia_com}});
   }
+  return j;
+}
+
+Json link_to_json(const Link& link, const std::vector<PartRole>& mass_roles,
+                  const std::vector<PartRole>& segment_roles) {
+  Json j = link_to_json(link);
+  for (std::size_t i = 0; i < mass_roles.size() && i < link.masses.size(); ++i)
+    if (mass_roles[i] == PartRole::residual_limb) j["masses"][i]["role"] = "residual_limb";
+  for (std::size_t i = 0; i < segment_roles.size() && i < link.segments.size(); ++i)
+    if (segment_roles[i] == PartRole::residual_limb) j["segments"][i]["role"] = "residual_limb";
   return j;
 }
 

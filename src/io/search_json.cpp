@@ -59,7 +59,7 @@ DesignLink read_design_link(const Json& j, const std::string& path, const Link& 
     if (fixed->is_object()) {
       Json copy = *fixed;
       copy["length"] = link.length;
-      link.fixed = read_link(copy, r.path("fixed"), diag);
+      link.fixed = read_link(copy, r.path("fixed"), diag, &link.mass_roles, &link.segment_roles);
     } else {
       diag.add(r.path("fixed"), "must be an object; got " + type_name(*fixed));
     }

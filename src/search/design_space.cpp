@@ -71,6 +71,57 @@ Limb realize(const DesignSpace& space, const DesignVector& x) {
   return limb;
 }
 
+namespace {
+
+// Snaps one link's variables (a mass and a position variable per free mass)
+// that lie past a bound by at most `tie` onto it; an absolute position within `tie` past
+// the link's ends is moved onto the end.
+void snap_link(const DesignLink& link, double* vars, double tie) {
+  // Only values past a bound move: one inside its range is reported as found
+  // (a refined design's residual of 1e-12 would not survive a 1e-9 move).
+  auto snap = [](double v, double lo, double hi, double tol) {
+    if (v < lo && lo - v <= tol) return lo;
+    if (v > hi && v - hi <= tol) return hi;
+    return v;
+  };
+  double previous = 0.0;
+  for (std::size_t i = 0; i < link.free.size(); ++i) {
+    const FreeMass& fm = link.free[i];
+    const double mtol = tie * std::max(1.0, std::abs(fm.mass.hi));
+    const double ptol = tie * std::max(1.0, link.length);
+    double& m = vars[2 * i];
+    double& p = vars[2 * i + 1];
+    m = snap(m, fm.mass.lo, fm.mass.hi, mtol);
+    p = snap(p, fm.position.lo, fm.position.hi, ptol);
+    const double origin = fm.anchor == PositionAnchor::previous && i > 0 ? previous : 0.0;
+    double absolute = origin + p;
+    if (absolute > link.length && absolute - link.length <= ptol) {
+      absolute = link.length;
+      p = link.length - origin;
+    } else if (absolute < 0.0 && -absolute <= ptol) {
+      absolute = 0.0;
+      p = -origin;
+    }
+    previous = absolute;
+  }
+}
+
+}  // namespace
+
+DesignVector snapped_to_bounds(const DesignSpace& space, DesignVector x, double tie) {
+  require_size(space, x, "snapped_to_bounds");
+  snap_link(space.thigh, x.data(), tie);
+  snap_link(space.shank, x.data() + 2 * space.thigh.free.size(), tie);
+  return x;
+}
+
+bool same_design(const DesignVector& a, const DesignVector& b, double tolerance) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(std::abs(a[i] - b[i]) <= tolerance * std::max(1.0, std::abs(a[i])))) return false;
+  return true;
+}
+
 bool admissible(const DesignSpace& space, const DesignVector& x, double tie) {
   const double* v = x.data();
   return x.size() == space.variable_count() && link_admissible(space.thigh, v, tie) &&
@@ -102,6 +153,20 @@ double design_total_mass(const DesignSpace& space, const DesignVector& x) {
   require_size(space, x, "design_total_mass");
   return link_mass(space.thigh, x.data()) +
          link_mass(space.shank, x.data() + 2 * space.thigh.free.size());
+}
+
+double residual_limb_mass(const DesignLink& link) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < link.mass_roles.size() && i < link.fixed.masses.size(); ++i)
+    if (link.mass_roles[i] == PartRole::residual_limb) m += link.fixed.masses[i].mass;
+  for (std::size_t i = 0; i < link.segment_roles.size() && i < link.fixed.segments.size(); ++i)
+    if (link.segment_roles[i] == PartRole::residual_limb) m += link.fixed.segments[i].mass;
+  return m;
+}
+
+double design_prosthesis_mass(const DesignSpace& space, const DesignVector& x) {
+  return design_total_mass(space, x) - residual_limb_mass(space.thigh) -
+         residual_limb_mass(space.shank);
 }
 
 double design_mass_ratio(const DesignSpace& space, const DesignVector& x) {

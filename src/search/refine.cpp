@@ -44,7 +44,9 @@ namespace {
 void evaluate(RefineReport& r, const DesignSpace& space, const Coefficients& target,
               const MatchSpec& match, const Objective& objective, const DesignProblem& problem,
               const std::vector<double>& vars) {
+  // Reported snapped onto the bounds it touches within the tie tolerance.
   r.x = design_part(problem, vars);
+  if (r.x.size() == space.variable_count()) r.x = snapped_to_bounds(space, r.x, kReportSnapTolerance);
   r.lambda = problem.has_lambda ? vars.back() : 1.0;
   r.objective = objective_value(space, objective, r.x);
   r.max_residual =

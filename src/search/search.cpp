@@ -236,6 +236,37 @@ void keep(const Context& ctx, const SolutionView& v, Keeper& k, DesignVector& x)
 
 }  // namespace
 
+namespace {
+
+// What the summary reports: every design snapped onto the bounds it touches
+// within the tie tolerance (no -6e-9 kg masses), its masses recomputed, and
+// Pareto members equal to 1e-9 reported once (the first by grid index;
+// twins are neighbours in the set's order of total mass).
+void report_clean_designs(const DesignSpace& space, SearchSummary& out) {
+  auto clean = [&](KeptDesign& d) {
+    d.x = snapped_to_bounds(space, d.x, kReportSnapTolerance);
+    d.total_mass = design_total_mass(space, d.x);
+    d.mass_ratio = design_mass_ratio(space, d.x);
+  };
+  for (ObjectiveBest& b : out.best)
+    if (b.found) clean(b.design);
+  for (KeptDesign& d : out.sample) clean(d);
+  std::vector<KeptDesign> pareto;
+  for (KeptDesign& d : out.pareto) {
+    clean(d);
+    // Twins are neighbours: the set is in increasing total mass.
+    if (!pareto.empty() && same_design(pareto.back().x, d.x, kTieTolerance) &&
+        pareto.back().lambda == d.lambda) {
+      if (d.index < pareto.back().index) pareto.back() = std::move(d);
+      continue;
+    }
+    pareto.push_back(std::move(d));
+  }
+  out.pareto = std::move(pareto);
+}
+
+}  // namespace
+
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
                      ProgressCallback* progress, const Cancellation* cancel) {
@@ -299,6 +330,7 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
     for (const auto& s : all.sample) out.sample.push_back(s.design);
     std::sort(out.sample.begin(), out.sample.end(), earlier<KeptDesign, KeptDesign>);
   });
+  report_clean_designs(space, out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

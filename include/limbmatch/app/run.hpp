@@ -37,6 +37,18 @@ struct ReportedDesign {
   std::optional<Verification> verification;
 };
 
+// The answer for one objective: the best reported design (a converged
+// refinement when it beats the grid, else the grid's best) with the grid's
+// best beside it. Indices into RunReport::designs; none when not found.
+struct Headline {
+  static constexpr std::size_t none = static_cast<std::size_t>(-1);
+  Objective objective;
+  std::size_t best = none;  // the answer
+  std::size_t grid = none;  // the grid's best ("best:<objective>")
+  double value = 0.0;       // objective_value of the answer (smaller is better)
+  double grid_value = 0.0;
+};
+
 struct PhaseTime {
   std::string phase;  // "validate", "search", "refine", "verify"
   double seconds = 0.0;
@@ -81,6 +93,7 @@ struct RunReport {
   // Converged solves are also reported as designs; the others only here.
   std::vector<ObjectiveRefinement> refinements;
   std::vector<ReportedDesign> designs;
+  std::vector<Headline> headlines;        // one per objective, in the job's order
   std::vector<SimResult> reference_runs;  // one per verify scenario
   std::vector<PhaseTime> phases;
   bool cancelled = false;                 // stopped by the cancellation token
@@ -91,6 +104,9 @@ struct RunReport {
   // to stop, the set was completed (`files`), and `cancelled` stays false.
   bool interrupted_while_publishing = false;
 };
+
+// The answer per objective among `report.designs` (fills report.headlines).
+std::vector<Headline> headlines(const SearchJob& job, const RunReport& report);
 
 // The label of a refinement solve: "refined:<objective>:<solver>:<start>".
 std::string refinement_label(const Objective& objective, const RefineSolve& solve);

@@ -2,6 +2,7 @@
 // coefficients and residuals, a refinement solve, a search summary.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "limbmatch/io/json_input.hpp"
@@ -13,11 +14,16 @@
 namespace limbmatch {
 
 
-// One design: its variables by name, absolute positions, total mass, mass
-// ratio, lambda, coefficients, relative residuals (against lambda x target
-// for similar) and the largest one.
+// One design: its variables by name, absolute positions, total mass, the
+// prosthesis's mass (the total less the residual limb's fixed parts), what
+// it saves against the healthy leg of mass `healthy_mass` (kg and %; left
+// out when that is NaN), mass ratio, lambda, coefficients, relative
+// residuals (against lambda x target for similar) and the largest one, and
+// the design as a limb object (`limb`: a limb file, fixed parts with their
+// roles, loadable by coeffs and simulate).
 Json design_json(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
-                 const KeptDesign& design);
+                 const KeptDesign& design,
+                 double healthy_mass = std::numeric_limits<double>::quiet_NaN());
 
 // One refinement solve: solver, status, message, iterations, evaluations,
 // time, objective, residual, violation, lambda and the refined design's
@@ -25,6 +31,10 @@ Json design_json(const DesignSpace& space, const Coefficients& target, const Mat
 Json refine_report_json(const DesignSpace& space, const RefineReport& report);
 
 Json search_summary_json(const DesignSpace& space, const Coefficients& target,
-                         const MatchSpec& match, const SearchSummary& summary);
+                         const MatchSpec& match, const SearchSummary& summary,
+                         double healthy_mass = std::numeric_limits<double>::quiet_NaN());
+
+// The realized design as a limb-file object, fixed parts with their roles.
+Json design_limb_json(const DesignSpace& space, const DesignVector& x);
 
 }  // namespace limbmatch

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "limbmatch/io/json_input.hpp"
 #include "limbmatch/model/limb.hpp"
@@ -22,7 +23,12 @@ Link parse_link(const Json& j, const std::string& path, Diagnostics& diag);
 // Reads a link's JSON without checking its values, for a caller whose own
 // validate() checks them (a design link's fixed parts); records in `diag`
 // which JSON each derived segment came from (cones, inertia_proximal).
-Link read_link(const Json& j, const std::string& path, Diagnostics& diag);
+// Each part may say its "role" ("prosthesis", the default, or
+// "residual_limb"); `mass_roles` and `segment_roles` (when given) receive
+// them, segments from cones after the JSON segments as in the link.
+Link read_link(const Json& j, const std::string& path, Diagnostics& diag,
+               std::vector<PartRole>* mass_roles = nullptr,
+               std::vector<PartRole>* segment_roles = nullptr);
 
 // A design job's `reference`: a limb object as above (anthropometric presets
 // are read here too, see anthropometry.hpp).
@@ -35,5 +41,9 @@ Limb load_limb_file(const std::string& filename);
 // The limb as a limb-file object (segments written with inertia_com).
 Json limb_to_json(const Limb& limb);
 Json link_to_json(const Link& link);
+// The same with each part's role; only residual_limb is written (parts past
+// the lists' ends are prosthesis).
+Json link_to_json(const Link& link, const std::vector<PartRole>& mass_roles,
+                  const std::vector<PartRole>& segment_roles);
 
 }  // namespace limbmatch

@@ -20,6 +20,11 @@ struct Segment {
                              // perpendicular to the plane of motion [kg m^2], >= 0
 };
 
+// What a part of a limb is, for reports (the dynamics does not care): the
+// patient's own residual limb, or a part of the prosthesis (a socket, a knee
+// unit, a free mass of a design). A healthy limb's parts are all its own.
+enum class PartRole { prosthesis, residual_limb };
+
 struct Link {
   double length = 0.0;  // proximal joint to distal joint (or foot) [m], > 0
   std::vector<PointMass> masses;

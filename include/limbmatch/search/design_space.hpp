@@ -36,7 +36,14 @@ struct DesignLink {
   double length = 0.0;           // [m], > 0
   Link fixed;                    // fixed parts (fixed.length == length)
   std::vector<FreeMass> free;    // in order along the link for offsets
+  // Roles of fixed.masses and fixed.segments, element by element (limb.hpp);
+  // shorter lists (empty: the default) leave the rest prosthesis. Free
+  // masses are always prosthesis.
+  std::vector<PartRole> mass_roles, segment_roles;
 };
+
+// The mass of a link's fixed parts with the role residual_limb [kg].
+double residual_limb_mass(const DesignLink& link);
 
 struct DesignSpace {
   DesignLink thigh;
@@ -74,11 +81,29 @@ Limb realize(const DesignSpace& space, const DesignVector& x);
 // (absolute position in [0, length]), each within `tie` (see tie_tolerance).
 bool admissible(const DesignSpace& space, const DesignVector& x, double tie);
 
+// The design with every value that lies past a bound by at most `tie` (see
+// admissible) put onto it: a mass of -6e-9 kg reads 0, a position 3.7e-14 m
+// past the end of its link reads the end. Reported designs are snapped, so
+// no reported value lies outside its range.
+DesignVector snapped_to_bounds(const DesignSpace& space, DesignVector x, double tie);
+
+// Whether two designs' variables agree within `tolerance`, relative to each
+// value's scale (at least 1).
+bool same_design(const DesignVector& a, const DesignVector& b, double tolerance);
+
 // The one tolerance that settles bound checks at exact ties (a mass exactly
 // at 0 or at its upper bound on a grid), relative to the bound's scale, so
 // that counts do not depend on floating-point contraction (FMA) or the order
 // of operations.
 inline constexpr double kTieTolerance = 1e-9;
+
+// How far past a bound a reported design's value may lie and still be put
+// onto it (snapped_to_bounds): a design the search accepted at a lambda
+// within the tie tolerance of its interval's end carries masses affine in
+// lambda, off by that tolerance times their slope (8.0000002e-9 kg on an
+// 8 kg range, Sys H with a socket). A value further out is a fault, left
+// for the tests to see.
+inline constexpr double kReportSnapTolerance = 1e-7;
 
 // Objectives a search reports the best design for.
 enum class ObjectiveKind {
@@ -101,6 +126,8 @@ double objective_value(const DesignSpace& space, const Objective& obj, const Des
 
 // Total mass and thigh-to-shank mass ratio of a design (fixed parts included).
 double design_total_mass(const DesignSpace& space, const DesignVector& x);
+// The prosthesis's own mass: the total less the residual limb's.
+double design_prosthesis_mass(const DesignSpace& space, const DesignVector& x);
 double design_mass_ratio(const DesignSpace& space, const DesignVector& x);
 
 }  // namespace limbmatch
