@@ -53,10 +53,17 @@ set(LIMBMATCH_IPOPT_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/limbmatch)
 # Sanitizers on every target of the project, e.g. -DLIMBMATCH_SANITIZE=address,undefined
 # in a separate build directory; a finding aborts the program, so a test fails.
 set(LIMBMATCH_SANITIZE "" CACHE STRING "Sanitizers for every target (address,undefined,...)")
-if(LIMBMATCH_SANITIZE)
-  add_compile_options(-fsanitize=${LIMBMATCH_SANITIZE} -fno-sanitize-recover=all
+# libFuzzer harnesses (fuzz/, docs/fuzzing.md), clang only; implies address,undefined.
+option(LIMBMATCH_FUZZ "Build the libFuzzer harnesses and their short runs as tests (clang)" OFF)
+string(REPLACE "," ";" LIMBMATCH_SANITIZE_LIST "${LIMBMATCH_SANITIZE}")
+if(LIMBMATCH_FUZZ)
+  include(cmake/fuzz.cmake)
+endif()
+if(LIMBMATCH_SANITIZE_LIST)
+  string(REPLACE ";" "," LIMBMATCH_SANITIZERS "${LIMBMATCH_SANITIZE_LIST}")
+  add_compile_options(-fsanitize=${LIMBMATCH_SANITIZERS} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=${LIMBMATCH_SANITIZE})
+  add_link_options(-fsanitize=${LIMBMATCH_SANITIZERS})
 endif()
 
 # Warnings for project code only (dependencies are included as SYSTEM).
@@ -82,4 +89,7 @@ if(LIMBMATCH_BUILD_TESTS)
 endif()
 if(LIMBMATCH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(LIMBMATCH_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -55,7 +55,7 @@ TEST(JsonInput, DuplicateKeyIsRefusedAtItsPath) {
 
 // Once exit 1 with the parser's raw message: 1e309 and a 401-digit integer.
 TEST(JsonInput, NumberBeyondADoubleIsRefusedAtItsPath) {
-  for (const std::string number : {std::string("1e309"), std::string(401, '9')}) {
+  for (const std::string& number : {std::string("1e309"), std::string(401, '9')}) {
     const InputProblem p =
         refusal(R"({"thigh": {"masses": [{"position": 0.2, "mass": )" + number + "}]}}");
     EXPECT_EQ(p.path, "thigh.masses[0].mass");
