@@ -64,6 +64,13 @@ if(LIMBMATCH_SANITIZE_LIST)
   add_compile_options(-fsanitize=${LIMBMATCH_SANITIZERS} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${LIMBMATCH_SANITIZERS})
+  if("address" IN_LIST LIMBMATCH_SANITIZE_LIST)
+    # Every program carries AddressSanitizer's defaults (cmake/asan_options.cpp).
+    set(asan_options ${CMAKE_CURRENT_BINARY_DIR}/asan_options.o)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -c ${CMAKE_CURRENT_SOURCE_DIR}/cmake/asan_options.cpp
+                            -o ${asan_options} COMMAND_ERROR_IS_FATAL ANY)
+    add_link_options("$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${asan_options}>")
+  endif()
 endif()
 
 # Warnings for project code only (dependencies are included as SYSTEM).

@@ -37,4 +37,4 @@ foreach(probe right_way wrong_way)
                    ${CMAKE_CURRENT_SOURCE_DIR}/layering/${probe}.cpp)
 endforeach()
 set_tests_properties(Layering.wrong_way PROPERTIES
-  PASS_REGULAR_EXPRESSION "limbmatch/search/search.hpp: No such file")
+  PASS_REGULAR_EXPRESSION "limbmatch/search/search.hpp(: No such file|' file not found)")

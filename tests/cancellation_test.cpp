@@ -36,6 +36,18 @@ using Clock = std::chrono::steady_clock;
 constexpr double kTargetSeconds = 0.1;  // the design target, documented
 constexpr double kBoundSeconds = 0.5;   // what a noisy machine must still meet
 constexpr int kRepetitions = 5;
+// How many times slower than Release a build runs: a request timed to land in
+// a later phase waits that much longer (AddressSanitizer, build-sanitize/).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LIMBMATCH_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(LIMBMATCH_TEST_SANITIZED)
+constexpr int kSlowdown = 10;
+#else
+constexpr int kSlowdown = 1;
+#endif
 
 // Seconds from the request to the return of `run`, the request made by
 // another thread `delay` after `run` started. `run` returns whether it says
@@ -256,7 +268,8 @@ TEST(Cancellation, RunStopsPromptlyAndWritesNothing) {
   const std::string dir = ::testing::TempDir() + "cancelled_run_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   RunReport last;
-  expect_prompt("run (verification)", std::chrono::milliseconds(600), [&](const Cancellation& c) {
+  expect_prompt("run (verification)", std::chrono::milliseconds(600 * kSlowdown),
+                [&](const Cancellation& c) {
     RunOptions options;
     options.threads = 2;
     options.output_dir = dir;
