@@ -8,10 +8,14 @@
 // time order on the interval, finite numbers unless the integrator failed).
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <vector>
 
 #include "fuzz_support.hpp"
+#include "limbmatch/io/limb_json.hpp"
+#include "limbmatch/io/scenario_json.hpp"
 #include "limbmatch/model/validate.hpp"
 #include "limbmatch/sim/simulate.hpp"
 #include "limbmatch/sim/validate.hpp"
@@ -155,6 +159,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   limb.shank = link(in, {0.5, {2.0, 1.5, 1.0}, {0.1, 0.3, 0.25}});
   const Scenario sc = scenario(in);
   const DynamicsPath path = in.flag(true) ? DynamicsPath::bodies : DynamicsPath::coefficients;
+  // LIMBMATCH_FUZZ_DUMP=1 prints each input as a `limbmatch simulate` file
+  // (a finding's limb and scenario, for its regression test).
+  static const bool dump = std::getenv("LIMBMATCH_FUZZ_DUMP") != nullptr;
+  if (dump)
+    std::cerr << Json{{"limb", limb_to_json(limb)},
+                      {"scenario", scenario_to_json(sc)},
+                      {"path", to_string(path)}}.dump()
+              << '\n';
   if (!validate(limb).empty() || !validate(sc).empty()) return 0;
   fuzz::check(sc.max_steps <= kMaxSteps, "the step budget is not modest");
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 #include <boost/math/special_functions/ellint_1.hpp>
@@ -544,6 +545,41 @@ TEST(SimulateBounds, NonFiniteStartingStepEndsAsAStepFailure) {
     const SimResult r = simulate(test::sys_h(), sc, DynamicsPath::bodies);
     EXPECT_EQ(r.status, SimStatus::step_failure) << r.message;
   }
+}
+
+// Found by fuzzing (fuzz/simulate.cpp): a torque table read past its end.
+// A 7.7 mm shank and a tolerance of 0.5 gave DOP853 a NaN starting step, its
+// probe asked the table for the torques at t = NaN, and torques_at's search
+// found no knot above NaN (a heap-buffer-overflow under AddressSanitizer).
+TEST(SimulateBounds, TorqueTableAtANanTimeReadsNoKnotPastItsEnd) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const std::vector<TorqueKnot>& table :
+       {std::vector<TorqueKnot>{{0.0, 1.0, -2.0}},
+        std::vector<TorqueKnot>{{0.0, 1.0, -2.0}, {1.0, 3.0, 0.0}}}) {
+    const JointTorques tau = torques_at(table, nan);
+    EXPECT_EQ(tau.hip, 1.0);
+    EXPECT_EQ(tau.knee, -2.0);
+  }
+
+  Limb limb;
+  limb.thigh = {0.6000091576489263, {{4.000747874662312, 0.10024069718962844},
+                                     {0.9731680886460414, 0.09604001951424325}}, {}};
+  limb.shank = {0.0076924250980631576, {{1.9998321097696854, 0.0008772868053006399},
+                                        {1.500373937331156, 0.004615484410724745}}, {}};
+  Scenario sc;
+  sc.initial = {-3.1160836059591857, 0.6981534033400261, 0.49985500389200155,
+                0.0007631374105230293};
+  sc.duration = 2.0000076313741055;
+  sc.sample_interval = 0.010002243623986936;
+  sc.gravity = 9.809948259283567;
+  sc.surfaces = {make_wall(0.299958790579832, 1.526274821042617e-06)};
+  sc.tolerance = {0.49999796668904944, 0.49999796668904944};
+  sc.max_step = 1.0;
+  sc.max_steps = 1784;
+  sc.torques = {{0.0, 0.0, 0.0}};
+  const SimResult r = simulate(limb, sc, DynamicsPath::bodies);
+  EXPECT_LE(r.steps, sc.max_steps);
+  EXPECT_LE(r.end_time, sc.duration);
 }
 
 }  // namespace

@@ -26,7 +26,10 @@ Surface make_ground(double y, double restitution, KneeImpact knee) {
 
 JointTorques torques_at(const std::vector<TorqueKnot>& table, double t) {
   if (table.empty()) return {};
-  if (t <= table.front().t) return {table.front().hip, table.front().knee};
+  // Written so that a NaN time (the starting-step probe of an integrator
+  // whose derivatives overflowed) takes the first knot: the search below
+  // would find no knot above it and read past the table's end.
+  if (!(t > table.front().t)) return {table.front().hip, table.front().knee};
   if (t >= table.back().t) return {table.back().hip, table.back().knee};
   const auto hi = std::upper_bound(table.begin(), table.end(), t,
                                    [](double x, const TorqueKnot& k) { return x < k.t; });
