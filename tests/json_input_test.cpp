@@ -65,6 +65,28 @@ TEST(JsonInput, NumberBeyondADoubleIsRefusedAtItsPath) {
   EXPECT_EQ(in_array.path, "[2]");
 }
 
+// Once reported as a negative number ("max_events: ... got -1"): a whole
+// number past 2^63 - 1, which the JSON holds unsigned.
+TEST(Regression, WholeNumberPastTwoToTheSixtyThreeIsReportedAsWritten) {
+  const Json j = parse_json_text(
+      R"({"max_events": 18446744073709551615, "max_steps": 9223372036854775808,
+          "sample": 9223372036854775807})",
+      "doc.json");
+  Diagnostics diag;
+  ObjectReader r(j, "scenario", diag);
+  EXPECT_EQ(r.int_number("max_events", 100), 100);
+  EXPECT_EQ(r.integer("max_steps", 7), 7);
+  EXPECT_EQ(r.count("sample", 0), std::size_t{9223372036854775807});
+  r.finish();
+  ASSERT_EQ(diag.problems().size(), 2u);
+  EXPECT_EQ(diag.problems()[0].path, "scenario.max_events");
+  EXPECT_NE(diag.problems()[0].reason.find("got 18446744073709551615"), std::string::npos)
+      << diag.problems()[0].reason;
+  EXPECT_EQ(diag.problems()[1].path, "scenario.max_steps");
+  EXPECT_NE(diag.problems()[1].reason.find("got 9223372036854775808"), std::string::npos)
+      << diag.problems()[1].reason;
+}
+
 TEST(JsonInput, SyntaxErrorsNameTheDocument) {
   const InputProblem p = refusal(R"({"a": )");
   EXPECT_EQ(p.path, "");

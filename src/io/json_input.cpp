@@ -175,6 +175,16 @@ long long ObjectReader::integer(std::string_view key, long long fallback) {
                              (j->is_number() ? format_number(j->get<double>()) : type_name(*j)));
     return fallback;
   }
+  // A whole number past 2^63 - 1 is held unsigned: read as long long it
+  // would turn negative (18446744073709551615 reported as "got -1").
+  if (j->is_number_unsigned() &&
+      j->get<unsigned long long>() > static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
+    diag_.add(path(key), "must be a whole number in [" +
+                             std::to_string(std::numeric_limits<long long>::min()) + ", " +
+                             std::to_string(std::numeric_limits<long long>::max()) + "]; got " +
+                             std::to_string(j->get<unsigned long long>()));
+    return fallback;
+  }
   return j->get<long long>();
 }
 
