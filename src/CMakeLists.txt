@@ -38,11 +38,12 @@ limbmatch_layer(verify
 limbmatch_layer(io
   SOURCES io/json_input.cpp io/limb_json.cpp io/scenario_json.cpp io/search_json.cpp io/job.cpp
           io/output_files.cpp io/json_writer.cpp io/simulation_json.cpp io/design_json.cpp
+          io/coefficients_json.cpp
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 
 limbmatch_layer(app
-  SOURCES app/run.cpp app/results.cpp
+  SOURCES app/run.cpp app/results.cpp app/validation.cpp
   LAYERS io
   PRIVATE TBB::tbb)
 

@@ -5,28 +5,10 @@
 #include <string>
 
 #include "commands.hpp"
-#include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/io/coefficients_json.hpp"
 #include "limbmatch/io/limb_json.hpp"
-#include "limbmatch/dynamics/modes.hpp"
 
 namespace limbmatch::cli {
-
-namespace {
-
-Json coefficients_json(const Coefficients& c) {
-  const auto v = to_array(c);
-  Json j = Json::object();
-  for (std::size_t i = 0; i < kCoefficientCount; ++i) j[std::string(kCoefficientNames[i])] = v[i];
-  return j;
-}
-
-Json mode_json(const NormalMode& m) {
-  return {{"omega", m.omega},
-          {"period", m.period},
-          {"shape", {{"thigh", m.shape[0]}, {"shank", m.shape[1]}}}};
-}
-
-}  // namespace
 
 void add_coeffs(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
@@ -58,8 +40,7 @@ void add_modes(CLI::App& app, Action& action) {
             } catch (const std::exception&) {
               return std::string("must be a number; got ") + text;
             }
-            // A finite, positive g: the modes are sqrt(g x stiffness / inertia).
-            return std::isfinite(g) && g > 0.0
+            return gravity_problem(g).empty()
                        ? std::string()
                        : "must be a finite number > 0 m/s^2; got " + text;
           },
@@ -67,13 +48,7 @@ void add_modes(CLI::App& app, Action& action) {
   cmd->callback([&action, file, gravity] {
     action = [file, gravity] {
       const Limb limb = load_limb_file(*file);
-      const Coefficients c = coefficients(limb);
-      Json out;
-      out["gravity"] = *gravity;
-      out["modes"] = Json::array();
-      for (const auto& m : normal_modes(c, *gravity)) out["modes"].push_back(mode_json(m));
-      out["locked"] = mode_json(locked_mode(c, *gravity));
-      std::cout << out.dump(2) << '\n';
+      std::cout << modes_json(coefficients(limb), *gravity).dump(2) << '\n';
       return 0;
     };
   });

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "limbmatch/app/run.hpp"
+#include "limbmatch/app/validation.hpp"
 #include "limbmatch/io/job.hpp"
 
 namespace limbmatch::cli {
@@ -108,16 +109,7 @@ void add_run(CLI::App& app, Action& action) {
   validate->callback([&action, vargs] {
     action = [vargs] {
       const Job job = load_job(vargs->job);
-      const SearchJob& s = job.search;
-      const GridSize grid = grid_size(job, "--force");
-      Json out = {{"valid", true},
-                  {"grid_points", grid.points},
-                  {"max_points", grid.max_points},
-                  {"within_max_points", grid.within},
-                  {"estimated_search_seconds", grid.estimated_seconds},
-                  {"match", std::string(to_string(s.match.level))},
-                  {"method", to_string(s.options.method)}};
-      if (!grid.within) out["refusal"] = grid.message;
+      const Json out = validation_json(job, "--force");
       std::cout << out.dump(2) << '\n';
       return 0;
     };

@@ -159,16 +159,19 @@ Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag) 
   return parse_limb(j, path, diag);
 }
 
-Limb load_limb_file(const std::string& filename) {
-  const Json doc = load_json_file(filename);
+Limb parse_limb_document(const Json& doc, const std::string& source) {
   Diagnostics diag;
   Limb limb;
   if (doc.is_object() && doc.contains("reference") && !doc.contains("thigh"))
     limb = parse_reference(doc["reference"], "reference", diag);
   else
     limb = parse_limb(doc, "", diag);
-  diag.throw_if_any(filename);
+  diag.throw_if_any(source);
   return limb;
+}
+
+Limb load_limb_file(const std::string& filename) {
+  return parse_limb_document(load_json_file(filename), filename);
 }
 
 Json link_to_json(const Link& link) {

@@ -11,9 +11,11 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -175,7 +177,21 @@ SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double
                                           options.equality_tolerance, options.max_iterations};
   limbmatch_nlp_outcome result{};
   result.x = out.x.data();
-  module.solve(LIMBMATCH_IPOPT_ABI, &nlp, &settings, &result);
+  {
+    // One Ipopt solve at a time in the process: its linear solver (Debian's
+    // sequential MUMPS) keeps global state and crashes when two threads
+    // factorise at once (two jobs of `limbmatch serve`). A waiting solve
+    // still honours its cancellation token.
+    static std::timed_mutex solve_mutex;
+    std::unique_lock lock(solve_mutex, std::defer_lock);
+    while (!lock.try_lock_for(std::chrono::milliseconds(10)))
+      if (cancelled(cancel)) {
+        out.status = RefineStatus::cancelled;
+        out.message = "cancelled before the solve began";
+        return out;
+      }
+    module.solve(LIMBMATCH_IPOPT_ABI, &nlp, &settings, &result);
+  }
   result.message[sizeof result.message - 1] = '\0';
   switch (result.status) {
     case LIMBMATCH_NLP_CONVERGED: out.status = RefineStatus::converged; break;

@@ -28,8 +28,10 @@ Link read_link(const Json& j, const std::string& path, Diagnostics& diag);
 // are read here too, see anthropometry.hpp).
 Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag);
 
-// Reads a whole limb file, or the `reference` limb of a design job file.
-// Throws InputError naming the file and every problem found.
+// Reads a whole limb document, or the `reference` limb of a design job
+// document. Throws InputError naming `source` and every problem found.
+Limb parse_limb_document(const Json& doc, const std::string& source);
+// The same for a file (limbmatch coeffs, modes), naming the file.
 Limb load_limb_file(const std::string& filename);
 
 // The limb as a limb-file object (segments written with inertia_com).
