@@ -47,6 +47,18 @@ limbmatch_layer(app
   LAYERS io
   PRIVATE TBB::tbb)
 
+# The solver service (limbmatch serve): HTTP by cpp-httplib (Debian builds it
+# as a shared library; its flags come from pkg-config), job records in
+# SQLite. Not part of limbmatch::limbmatch: the program links it, and its
+# dependencies stay out of the installed package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+find_package(SQLite3 REQUIRED)
+limbmatch_layer(service
+  SOURCES service/job_store.cpp service/service.cpp
+  LAYERS app
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:PkgConfig::HTTPLIB> $<BUILD_INTERFACE:SQLite::SQLite3>)
+
 # The one library target users link (limbmatch::limbmatch, also when
 # installed): every layer, and the public headers.
 add_library(limbmatch_library INTERFACE)
@@ -59,8 +71,9 @@ target_include_directories(limbmatch_library INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_executable(limbmatch
-  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp)
+  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp
+  cli/serve.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
-target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)
+target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch limbmatch_service CLI11::CLI11)
 # build/limbmatch, as the scripts and the documents call it.
 set_target_properties(limbmatch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

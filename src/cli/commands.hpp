@@ -21,6 +21,7 @@ void add_modes(CLI::App& app, Action& action);
 void add_simulate(CLI::App& app, Action& action);  // src/cli/simulate.cpp
 void add_search(CLI::App& app, Action& action);    // src/cli/search.cpp
 void add_run(CLI::App& app, Action& action);       // src/cli/run.cpp: run, validate
+void add_serve(CLI::App& app, Action& action);     // src/cli/serve.cpp
 
 // Shared by `run` and `search` (src/cli/run.cpp).
 // The --threads option: absent (-1) = the job's search.threads, 0 = all cores.
