@@ -856,6 +856,14 @@ def main():
                              "--step", "0.001", "--repeats", "1"], timeout=7200)
     memory = memory_scaling(args.build_dir, present)
     e2e = end_to_end(args.build_dir, args.rounds)
+    # The service (limbmatch serve) against the process path: serve_bench.py.
+    service = None
+    try:
+        service = python_json([HERE / "serve_bench.py", "--cli", Path(args.build_dir) / "limbmatch",
+                               "--seconds", "1" if args.quick else "3"], timeout=600)
+        log("service:", json.dumps(service))
+    except Exception as e:  # an older build without `limbmatch serve`
+        log(f"service: {e}")
     info["load_average_end"] = os.getloadavg()
     info["harness_seconds"] = time.perf_counter() - t_start
 
@@ -866,7 +874,7 @@ def main():
            "targets_built": present, "figures": res["figures"], "checks": res["checks"],
            "scaling": res.get("scaling"), "memory": res["memory"], "end_to_end": res["end_to_end"],
            "micro": res["micro"], "paired_rounds": rounds, "tight_reference": tight_py,
-           "brute_force_1mm": brute, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
+           "brute_force_1mm": brute, "service": service, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "results.json").write_text(json.dumps(doc, indent=1, default=str) + "\n")
     (out_dir / "results.md").write_text(report_md(info, res, args.rounds, args.repetitions, plot_files))

@@ -370,6 +370,7 @@ struct Service::Impl {
     http.new_task_queue = [pool] { return new httplib::ThreadPool(pool); };
     http.set_payload_max_length(options.max_body_bytes);
     http.set_keep_alive_timeout(2);
+    http.set_keep_alive_max_count(1000);  // a polling client keeps its connection
     http.set_read_timeout(5);
     http.set_write_timeout(5);
     http.set_tcp_nodelay(true);

@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""The service against the process path, in one run (README "Service"):
+
+- POST /v1/simulate round trips per second on the Sys H swing
+  (problems/sys_h_swing.json) from 1 and 4 concurrent clients (keep-alive
+  connections), against `limbmatch simulate` started as a process per swing;
+- GET /v1/jobs/{id} status polls per second (1 and 4 clients);
+- a job through the service (submit, poll every 2 ms, fetch results.json)
+  against `limbmatch run` on the same job: the overhead is the difference
+  of the medians.
+
+    /usr/bin/python3 benchmarks/harness/serve_bench.py --cli build/limbmatch [--seconds 3]
+
+Prints one JSON document; nothing is asserted (timings never are).
+"""
+import argparse
+import http.client
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def start_server(cli, data):
+    log = open(os.path.join(data, "serve.log"), "w+")
+    proc = subprocess.Popen([cli, "serve", "--data", os.path.join(data, "service"), "--port", "0",
+                             "--quiet", "--max-queue", "1000"], stderr=log, stdout=log)
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline:
+        log.seek(0)
+        m = re.search(r"serving on http://127\.0\.0\.1:(\d+)", log.read())
+        if m:
+            return proc, int(m.group(1))
+        time.sleep(0.01)
+    proc.kill()
+    raise RuntimeError("the service did not start")
+
+
+def rate(port, n_clients, seconds, request):
+    """Requests per second from n_clients threads, each on one keep-alive connection."""
+    counts = [0] * n_clients
+    stop = time.monotonic() + seconds
+    errors = []
+
+    def client(i):
+        conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
+        try:
+            while time.monotonic() < stop:
+                method, path, body = request()
+                headers = {"Content-Type": "application/json"} if body is not None else {}
+                conn.request(method, path, body=body, headers=headers)
+                r = conn.getresponse()
+                r.read()
+                if r.status != 200:
+                    errors.append(r.status)
+                    return
+                counts[i] += 1
+        finally:
+            conn.close()
+
+    t0 = time.monotonic()
+    threads = [threading.Thread(target=client, args=(i,)) for i in range(n_clients)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    elapsed = time.monotonic() - t0
+    if errors:
+        raise RuntimeError(f"status {errors[0]}")
+    return sum(counts) / elapsed
+
+
+def process_rate(cli, swing, seconds):
+    n = 0
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < seconds:
+        subprocess.run([cli, "simulate", swing], stdout=subprocess.DEVNULL, check=True)
+        n += 1
+    return n / (time.monotonic() - t0)
+
+
+def job_through_service(port, job_text):
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+    t0 = time.monotonic()
+    conn.request("POST", "/v1/jobs", body=job_text, headers={"Content-Type": "application/json"})
+    r = conn.getresponse()
+    job_id = json.loads(r.read())["id"]
+    while True:
+        conn.request("GET", "/v1/jobs/" + job_id)
+        status = json.loads(conn.getresponse().read())["status"]
+        if status not in ("queued", "running"):
+            break
+        time.sleep(0.002)
+    conn.request("GET", f"/v1/jobs/{job_id}/results")
+    conn.getresponse().read()
+    conn.close()
+    if status != "done":
+        raise RuntimeError("job " + status)
+    return time.monotonic() - t0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cli", default=os.path.join(ROOT, "build", "limbmatch"))
+    parser.add_argument("--seconds", type=float, default=3.0, help="per measured rate")
+    parser.add_argument("--repeats", type=int, default=7, help="jobs per path")
+    parser.add_argument("--job", default=os.path.join(ROOT, "problems", "sys_h_kinematic.json"))
+    args = parser.parse_args()
+    swing = os.path.join(ROOT, "problems", "sys_h_swing.json")
+    swing_text = open(swing, "rb").read()
+    job_text = open(args.job, "rb").read()
+    data = tempfile.mkdtemp(prefix="limbmatch_serve_bench_")
+    proc, port = start_server(args.cli, data)
+    out = {"cores": os.cpu_count(), "load": os.getloadavg()[0]}
+    try:
+        proc_rate = process_rate(args.cli, swing, args.seconds)
+        out["simulate_process_per_s"] = proc_rate
+        for n in (1, 4):
+            r = rate(port, n, args.seconds, lambda: ("POST", "/v1/simulate", swing_text))
+            out[f"simulate_service_{n}_clients_per_s"] = r
+            out[f"simulate_speedup_{n}_clients"] = r / proc_rate
+
+        conn = http.client.HTTPConnection("127.0.0.1", port)
+        conn.request("POST", "/v1/jobs", body=job_text, headers={"Content-Type": "application/json"})
+        job_id = json.loads(conn.getresponse().read())["id"]
+        conn.close()
+        for n in (1, 4):
+            out[f"status_polls_{n}_clients_per_s"] = rate(
+                port, n, args.seconds, lambda: ("GET", "/v1/jobs/" + job_id, None))
+
+        service, cli = [], []
+        for i in range(args.repeats):
+            service.append(job_through_service(port, job_text))
+            outdir = os.path.join(data, f"cli{i}")
+            t0 = time.monotonic()
+            subprocess.run([args.cli, "run", args.job, "--out", outdir, "--quiet"], check=True)
+            cli.append(time.monotonic() - t0)
+        out["job_service_median_s"] = statistics.median(service)
+        out["job_cli_median_s"] = statistics.median(cli)
+        out["job_overhead_ms"] = 1000 * (statistics.median(service) - statistics.median(cli))
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+        shutil.rmtree(data, ignore_errors=True)
+    json.dump(out, sys.stdout, indent=2)
+    print()
+
+
+if __name__ == "__main__":
+    main()
