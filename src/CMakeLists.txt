@@ -38,13 +38,26 @@ limbmatch_layer(verify
 limbmatch_layer(io
   SOURCES io/json_input.cpp io/limb_json.cpp io/scenario_json.cpp io/search_json.cpp io/job.cpp
           io/output_files.cpp io/json_writer.cpp io/simulation_json.cpp io/design_json.cpp
+          io/coefficients_json.cpp
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 
 limbmatch_layer(app
-  SOURCES app/run.cpp app/results.cpp
+  SOURCES app/run.cpp app/results.cpp app/validation.cpp
   LAYERS io
   PRIVATE TBB::tbb)
+
+# The solver service (limbmatch serve): HTTP by cpp-httplib (Debian builds it
+# as a shared library; its flags come from pkg-config), job records in
+# SQLite. Not part of limbmatch::limbmatch: the program links it, and its
+# dependencies stay out of the installed package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+find_package(SQLite3 REQUIRED)
+limbmatch_layer(service
+  SOURCES service/job_store.cpp service/service.cpp
+  LAYERS app
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:PkgConfig::HTTPLIB> $<BUILD_INTERFACE:SQLite::SQLite3>)
 
 # The one library target users link (limbmatch::limbmatch, also when
 # installed): every layer, and the public headers.
@@ -58,8 +71,9 @@ target_include_directories(limbmatch_library INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_executable(limbmatch
-  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp)
+  cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp
+  cli/serve.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
-target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)
+target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch limbmatch_service CLI11::CLI11)
 # build/limbmatch, as the scripts and the documents call it.
 set_target_properties(limbmatch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
