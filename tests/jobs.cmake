@@ -9,6 +9,8 @@ limbmatch_test(json_writer_test)
 limbmatch_test(cancellation_test)
 # The one pipeline (run_job) and its documents.
 limbmatch_test(run_test)
+# Long jobs: the capped Pareto set, progress, the time estimate, --help.
+limbmatch_test(long_jobs_test)
 # Reading JSON under the input limits.
 limbmatch_test(json_input_test)
 # A run's files published as one set (staging, manifest, cancellation, faults).

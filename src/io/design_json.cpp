@@ -92,6 +92,7 @@ Json search_summary_json(const DesignSpace& space, const Coefficients& target,
     }
     j["best"].push_back(o);
   }
+  j["pareto_count"] = s.pareto_count;
   j["pareto"] = Json::array();
   for (const auto& d : s.pareto) j["pareto"].push_back(design_json(space, target, match, d));
   j["sample"] = Json::array();

@@ -105,7 +105,7 @@ Json resolved_job_json(const Job& job) {
   j["search"] = {{"method", to_string(o.method)},     {"solve", to_string(o.solve)},
                  {"position_step", o.position_step}, {"mass_step", o.mass_step},
                  {"tolerance", o.tolerance},         {"sample", o.sample},
-                 {"threads", o.threads},             {"max_points", o.max_points}};
+                 {"max_pareto", o.max_pareto},      {"threads", o.threads},             {"max_points", o.max_points}};
   j["objectives"] = Json::array();
   for (const Objective& obj : s.objectives) {
     if (obj.kind == ObjectiveKind::closest)

@@ -116,6 +116,7 @@ SearchOptions read_options(const Json* j, const std::string& path, Diagnostics& 
   o.mass_step = r.number("mass_step", o.mass_step);
   o.tolerance = r.number("tolerance", o.tolerance);
   o.sample = r.count("sample", o.sample);
+  o.max_pareto = r.count("max_pareto", o.max_pareto);
   // More threads than any machine has are quietly capped.
   o.threads = std::min(r.int_number("threads", 0), 4096);
   o.max_points = r.number("max_points", o.max_points);

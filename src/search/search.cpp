@@ -292,15 +292,54 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
     for (const Keeper& k : keepers) all.merge(k, options.sample);
     out.solutions = all.solutions;
     out.best = all.best;
-    // By total mass (the map's order), then any without a mass or ratio.
-    for (const auto& p : all.pareto) out.pareto.push_back(p.second);
+    // By total mass (the map's order), thinned to options.max_pareto, then
+    // any without a mass or ratio while there is room.
+    out.pareto_count = all.pareto.size() + all.unordered.size();
+    std::vector<const KeptDesign*> front;
+    std::vector<double> masses;
+    front.reserve(all.pareto.size());
+    masses.reserve(all.pareto.size());
+    for (const auto& p : all.pareto) {
+      front.push_back(&p.second);
+      masses.push_back(p.first);
+    }
+    for (std::size_t i : thin_pareto(masses, options.max_pareto)) out.pareto.push_back(*front[i]);
     std::sort(all.unordered.begin(), all.unordered.end(), earlier<KeptDesign, KeptDesign>);
-    out.pareto.insert(out.pareto.end(), all.unordered.begin(), all.unordered.end());
+    for (const KeptDesign& d : all.unordered)
+      if (out.pareto.size() < options.max_pareto) out.pareto.push_back(d);
     for (const auto& s : all.sample) out.sample.push_back(s.design);
     std::sort(out.sample.begin(), out.sample.end(), earlier<KeptDesign, KeptDesign>);
   });
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+std::vector<std::size_t> thin_pareto(const std::vector<double>& total_masses, std::size_t max) {
+  const std::size_t n = total_masses.size();
+  std::vector<std::size_t> keep;
+  if (n <= max) {
+    for (std::size_t i = 0; i < n; ++i) keep.push_back(i);
+    return keep;
+  }
+  if (max == 0) return keep;
+  if (max == 1) return {0};
+  const double lo = total_masses.front(), hi = total_masses.back();
+  keep.reserve(max);
+  std::size_t next = 0;  // the first member not yet taken or passed
+  for (std::size_t k = 0; k < max; ++k) {
+    // The last k's target is the heaviest member itself (no rounding).
+    const double target =
+        k + 1 == max ? hi : lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(max - 1);
+    std::size_t i = static_cast<std::size_t>(
+        std::lower_bound(total_masses.begin() + static_cast<std::ptrdiff_t>(next),
+                         total_masses.end(), target) -
+        total_masses.begin());
+    // Leave a member for every target still to come.
+    i = std::min(i, n - (max - k));
+    keep.push_back(i);
+    next = i + 1;
+  }
+  return keep;
 }
 
 std::vector<KeptDesign> refinement_starts(const DesignSpace& space, const SearchSummary& summary,

@@ -105,6 +105,7 @@ std::vector<InputProblem> validate(const SearchOptions& o) {
   add_problem(out, check_positive(o.tolerance, ""), "tolerance");
   if (o.threads < 0)
     out.push_back({"threads", "must be >= 0 (0 = all cores); got " + std::to_string(o.threads)});
+  if (o.max_pareto < 1) out.push_back({"max_pareto", "must be >= 1; got 0"});
   if (!(o.max_points > 0.0))
     out.push_back({"max_points", "must be > 0; got " + format_number(o.max_points)});
   return out;

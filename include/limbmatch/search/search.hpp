@@ -43,7 +43,9 @@ struct SearchSummary {
                                  // singular (two masses at one point, a mass at the joint)
   std::vector<ObjectiveBest> best;   // one per requested objective, in request order
   std::vector<KeptDesign> pareto;    // non-dominated in (min total mass, max mass ratio),
-                                     // sorted by total mass
+                                     // sorted by total mass; at most options.max_pareto of
+                                     // them, thinned evenly along total mass (thin_pareto)
+  std::uint64_t pareto_count = 0;    // every non-dominated design, before thinning
   std::vector<KeptDesign> sample;    // up to options.sample solutions, sorted by index
   int threads = 0;                   // threads used
   double seconds = 0.0;              // wall time
@@ -66,6 +68,13 @@ std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
 SearchSummary search(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,
                      const SearchOptions& options, const std::vector<Objective>& objectives,
                      ProgressCallback* progress = nullptr, const Cancellation* cancel = nullptr);
+
+// The members of a non-dominated set sorted by increasing total mass that
+// are kept when it has more than `max` (>= 1): the lightest, the heaviest
+// and, between them, for each of `max` evenly spaced total masses the first
+// member at or above it not yet taken (indices strictly increasing, so
+// exactly `max` members). Depends only on the set, not on how it was found.
+std::vector<std::size_t> thin_pareto(const std::vector<double>& total_masses, std::size_t max);
 
 // Up to `n` distinct kept designs (best, Pareto set, sample) ranked by the
 // summary's objective `which` (ties by index): the starts of a multi-start

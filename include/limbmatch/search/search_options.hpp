@@ -31,6 +31,8 @@ struct SearchOptions {
   double mass_step = 0.1;       // grid step of every mass variable [kg], > 0 (grid method)
   double tolerance = 1e-3;      // grid method: max relative coefficient residual, > 0
   std::size_t sample = 20;      // size of the deterministic sample of solutions kept
+  std::size_t max_pareto = 200; // Pareto designs reported, >= 1: a larger non-dominated set is
+                                // thinned evenly along total mass (search.hpp)
   int threads = 0;              // worker threads, 0 = all cores (at most the cores, threads.hpp)
   double max_points = 1e11;     // a larger grid is refused (the CLI's --force overrides)
 };
