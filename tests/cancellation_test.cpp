@@ -110,7 +110,9 @@ TEST(Cancellation, SearchVisitStopsPromptly) {
     progress_at_request = std::max(progress_at_request, progress.load());
     return s.cancelled;
   });
-  EXPECT_GT(progress_at_request, 0.5);  // past the planning half
+  // Past the planning, whose share of the work (search_work) is small here.
+  const SearchWork w = search_work(job.space, job.match, job.options);
+  EXPECT_GT(progress_at_request, w.plan / (w.plan + w.visit));
 }
 
 TEST(Cancellation, CountStopsPromptly) {

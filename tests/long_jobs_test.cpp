@@ -1,8 +1,13 @@
 // Long jobs: the Pareto set capped (search.max_pareto, thinned evenly along
 // total mass, every non-dominated design still counted) on a 1 mm grid, the
-// same on any thread count, and the results of such a job kept small.
+// same on any thread count, and the results of such a job kept small;
+// progress per phase (monotone, from 0 to 1) and as JSON lines; the time
+// estimate's structure (its calibration is benchmarks/estimate, timings are
+// not asserted here); every subcommand's --help.
 #include <algorithm>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -142,6 +147,135 @@ TEST(MaxPareto, A1mmRunWritesResultsUnder5MB) {
   EXPECT_EQ(results["search"]["pareto_count"].get<std::uint64_t>(), report.summary.pareto_count);
   EXPECT_EQ(results["search"]["pareto"].size(), 200u);
   std::filesystem::remove_all(dir);
+}
+
+// Every phase of a run reports 0 first and 1 last, never going backwards, in
+// the order search, refine, verify, write.
+TEST(Progress, EveryPhaseIsMonotoneFromZeroToOne) {
+  Job job;
+  job.source = "sys_h_kinematic.json";
+  job.search = test::load_search_job("problems/sys_h_kinematic.json");
+  job.search.options.position_step = 0.01;  // 1.4 million points: many progress calls
+  job.verify.scenarios = default_verify_scenarios();
+  job.verify.max_sample = 3;
+  const std::string dir = ::testing::TempDir() + "limbmatch_progress_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> seen;
+  RunOptions options;
+  options.output_dir = dir;
+  options.threads = 2;
+  options.progress = [&](const std::string& phase, double f) {
+    if (order.empty() || order.back() != phase) order.push_back(phase);
+    seen[phase].push_back(f);
+  };
+  const RunReport report = run_job(job, options);
+  ASSERT_FALSE(report.cancelled);
+  EXPECT_EQ(order, (std::vector<std::string>{"search", "refine", "verify", "write"}));
+  for (const auto& [phase, fs] : seen) {
+    ASSERT_GE(fs.size(), 2u) << phase;
+    EXPECT_EQ(fs.front(), 0.0) << phase;
+    EXPECT_EQ(fs.back(), 1.0) << phase;
+    for (std::size_t i = 1; i < fs.size(); ++i) EXPECT_LE(fs[i - 1], fs[i]) << phase << " " << i;
+    for (double f : fs) EXPECT_TRUE(f >= 0.0 && f <= 1.0) << phase;
+  }
+  EXPECT_GT(seen["search"].size(), 10u);  // reported along the way, not only at the ends
+  std::filesystem::remove_all(dir);
+}
+
+// The search alone, on both methods and two threads: monotone, ending at 1.
+TEST(Progress, SearchFractionsAreMonotoneAndReachOne) {
+  for (const char* file : {"problems/sys_h_kinematic.json", "problems/sys_h_kinematic_grid.json"}) {
+    SearchJob job = test::load_search_job(file);
+    job.options.threads = 2;
+    std::vector<double> fs;
+    ProgressCallback sink = [&](double f) { fs.push_back(f); };
+    const SearchSummary s =
+        search(job.space, job.target, job.match, job.options, job.objectives, &sink);
+    ASSERT_FALSE(fs.empty()) << file;
+    EXPECT_EQ(fs.back(), 1.0) << file;
+    for (std::size_t i = 1; i < fs.size(); ++i) EXPECT_LE(fs[i - 1], fs[i]) << file << " " << i;
+    EXPECT_GT(s.solutions, 0u);
+  }
+}
+
+// `--progress json`: every stderr line is a JSON object with the phase, the
+// fraction, the seconds elapsed in the phase and the seconds left (null
+// while unknown); each phase's last line says 1.
+TEST(Progress, JsonLinesParse) {
+  for (const char* command : {"search", "run"}) {
+    const std::string dir = ::testing::TempDir() + "limbmatch_progress_json_" + std::to_string(::getpid());
+    std::filesystem::remove_all(dir);
+    std::string args = std::string(command) + " " +
+                       test::source_path("problems/sys_h_kinematic.json") +
+                       " --threads 2 --progress json";
+    if (std::string(command) == "run") args += " --quiet --out " + dir;
+    const test::CommandResult r = test::run_cli(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream lines(r.err);
+    std::string line;
+    std::map<std::string, double> last;
+    std::size_t n = 0;
+    while (std::getline(lines, line)) {
+      ++n;
+      const Json j = Json::parse(line);  // throws (fails the test) on anything else
+      ASSERT_TRUE(j.is_object()) << line;
+      for (const char* key : {"phase", "fraction", "elapsed", "eta", "run_elapsed"})
+        EXPECT_TRUE(j.contains(key)) << key << " in " << line;
+      const double f = j["fraction"].get<double>();
+      EXPECT_TRUE(f >= 0.0 && f <= 1.0) << line;
+      EXPECT_GE(j["elapsed"].get<double>(), 0.0) << line;
+      EXPECT_TRUE(j["eta"].is_null() || j["eta"].get<double>() >= 0.0) << line;
+      const std::string phase = j["phase"].get<std::string>();
+      if (last.count(phase)) EXPECT_LE(last[phase], f) << line;
+      last[phase] = f;
+    }
+    EXPECT_GE(n, 2u) << command;
+    EXPECT_TRUE(last.count("search")) << command;
+    for (const auto& [phase, f] : last) EXPECT_EQ(f, 1.0) << command << " " << phase;
+    if (std::string(command) == "run") EXPECT_TRUE(last.count("write"));
+    std::filesystem::remove_all(dir);
+  }
+}
+
+// The estimate's structure (not its accuracy, which is timing): positive,
+// growing as the grid gets finer, shrinking with more threads, for both
+// methods; the grid method's also grows with the tolerance.
+TEST(Estimate, PositiveAndMonotone) {
+  for (const char* file : {"problems/sys_h_kinematic.json", "problems/sys_h_kinematic_grid.json",
+                           "problems/sys_h_full.json", "problems/sys_h_similar_socket.json"}) {
+    SearchJob job = test::load_search_job(file);
+    double previous = 0.0;
+    for (double step : {0.1, 0.05, 0.02, 0.01, 0.005}) {
+      job.options.position_step = step;
+      const double one = estimated_search_seconds(job.space, job.target, job.match, job.options, 1);
+      const double two = estimated_search_seconds(job.space, job.target, job.match, job.options, 2);
+      EXPECT_GT(two, 0.0) << file << " " << step;
+      EXPECT_LE(two, one) << file << " " << step;
+      EXPECT_GE(one, previous) << file << " " << step;
+      previous = one;
+      const SearchWork w = search_work(job.space, job.match, job.options);
+      EXPECT_GE(w.plan, 0.0);
+      EXPECT_GE(w.visit, 0.0);
+    }
+  }
+  SearchJob grid = test::load_search_job("problems/sys_h_kinematic_grid.json");
+  const double loose = search_work(grid.space, grid.match, grid.options).visit;
+  grid.options.tolerance /= 10.0;
+  EXPECT_LT(search_work(grid.space, grid.match, grid.options).visit, loose);
+}
+
+// Each subcommand's --help: an example of it, the input it reads, its exit codes.
+TEST(Help, EverySubcommandShowsAnExampleItsInputAndExitCodes) {
+  for (const char* sub : {"coeffs", "modes", "simulate", "search", "run", "validate"}) {
+    const test::CommandResult r = test::run_cli(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    for (const std::string& words :
+         {std::string("Example:\n  limbmatch ") + sub + " ", std::string("Input:\n"),
+          std::string("Exit codes:\n"), std::string("0 success"), std::string("2 bad input")})
+      EXPECT_NE(r.out.find(words), std::string::npos) << sub << ": no \"" << words << "\" in\n"
+                                                      << r.out;
+  }
 }
 
 }  // namespace

@@ -26,14 +26,6 @@ KeptDesign kept_from(const DesignSpace& space, const DesignVector& x, double lam
   return k;
 }
 
-// A rough, deliberately pessimistic cost per grid point of each method,
-// measured on a 2-core machine (benchmarks/enumerate_bench), used only to say
-// how long a refused grid would take.
-double estimated_seconds(const SearchJob& job, std::uint64_t points) {
-  const double per_point = job.options.method == SearchMethod::grid ? 2e-9 : 2e-8;
-  return static_cast<double>(points) * per_point;
-}
-
 std::string short_number(double x) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3g", x);
@@ -47,7 +39,9 @@ GridSize grid_size(const Job& job, std::string_view force_hint) {
   GridSize g;
   g.points = grid_points(s.space, s.match, s.options);
   g.max_points = s.options.max_points;
-  g.estimated_seconds = estimated_seconds(s, g.points);
+  // On the threads the run would use (the job's search.threads).
+  g.estimated_seconds = estimated_search_seconds(s.space, s.target, s.match, s.options,
+                                                 resolve_threads(s.options.threads).used);
   g.within = static_cast<double>(g.points) <= g.max_points;
   if (!g.within)
     g.message = "the grid has " + std::to_string(g.points) + " points (roughly " +
@@ -68,10 +62,19 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   report.run_id = new_run_id();
   const SearchJob& s = job.search;
   const Cancellation* cancel = options.cancel;
+  // Every phase reports 0 as it starts and 1 once it has finished (not when
+  // cancelled), whatever it reports between.
   auto progress_of = [&](const char* phase) {
     ProgressCallback p;
-    if (options.progress) p = [&options, phase](double f) { options.progress(phase, f); };
+    if (options.progress) {
+      options.progress(phase, 0.0);
+      p = [&options, phase](double f) { options.progress(phase, f); };
+    }
     return p;
+  };
+  auto finished = [&](const char* phase) {
+    if (options.progress) options.progress(phase, 1.0);
+    report.finished.push_back(phase);
   };
 
   // Validate: one thread count for every phase, and the grid-size check.
@@ -98,7 +101,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     report.cancelled = true;
     return report;
   }
-  report.finished.push_back("search");
+  finished("search");
 
   for (const auto& b : report.summary.best)
     if (b.found) report.designs.push_back({"best:" + b.objective.name(), "grid", b.design, {}, {}});
@@ -128,7 +131,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       report.cancelled = true;
       return report;
     }
-    report.finished.push_back("refine");
+    finished("refine");
   }
 
   // Verification of every reported design against the reference.
@@ -149,7 +152,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       report.cancelled = true;
       return report;
     }
-    report.finished.push_back("verify");
+    finished("verify");
   }
 
   // A request that came after the last phase still stops the writing.
@@ -166,7 +169,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       return report;
     }
     report.interrupted_while_publishing = cancelled(cancel);
-    report.finished.push_back("write");
+    finished("write");
   }
   return report;
 }

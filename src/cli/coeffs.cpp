@@ -32,6 +32,11 @@ void add_coeffs(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
       "coeffs", "Print a limb's coefficients a b d e f h k s (SI units) as JSON");
   auto file = std::make_shared<std::string>();
+  cmd->footer(help_footer(
+      "limbmatch coeffs problems/sys_h.json",
+      "a limb file (JSON: {\"thigh\": {\"length\", \"masses\", \"segments\", \"cones\"}, "
+      "\"shank\": {...}}) or a design job (its reference limb).",
+      "0 success; 2 bad input (named by JSON path on stderr) or a bad command line"));
   cmd->add_option("FILE", *file, "limb file, or a design job (its reference limb)")->required();
   cmd->callback([&action, file] {
     action = [file] {
@@ -47,6 +52,10 @@ void add_modes(CLI::App& app, Action& action) {
       "modes", "Print the small-oscillation normal modes of a limb (knee free) as JSON");
   auto file = std::make_shared<std::string>();
   auto gravity = std::make_shared<double>(9.81);
+  cmd->footer(help_footer(
+      "limbmatch modes problems/sys_h.json --gravity 9.81",
+      "a limb file (JSON, as for coeffs) or a design job (its reference limb).",
+      "0 success; 2 bad input (named by JSON path on stderr) or a bad command line"));
   cmd->add_option("FILE", *file, "limb file, or a design job (its reference limb)")->required();
   cmd->add_option("--gravity", *gravity, "gravitational acceleration [m/s^2]")
       ->capture_default_str()

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <iostream>
 #include <optional>
 #include <string>
 
@@ -22,14 +23,28 @@ void add_simulate(CLI::App& app, Action& action);  // src/cli/simulate.cpp
 void add_search(CLI::App& app, Action& action);    // src/cli/search.cpp
 void add_run(CLI::App& app, Action& action);       // src/cli/run.cpp: run, validate
 
+// The --help footer of a subcommand: an example, the input it reads and the
+// exit codes (src/cli/run.cpp).
+std::string help_footer(const std::string& example, const std::string& input,
+                        const std::string& exit_codes);
+// The exit codes of a command that reads a file and runs something.
+extern const char* const kExitCodes;
+
 // Shared by `run` and `search` (src/cli/run.cpp).
 // The --threads option: absent (-1) = the job's search.threads, 0 = all cores.
 void add_threads_option(CLI::App& cmd, int& threads);
 std::optional<int> threads_override(int threads);
-// Progress on stderr ("\rsearch    42.0%"), only when stderr is a terminal and
-// not `quiet`; finish_progress() clears the line.
-std::function<void(const std::string&, double)> terminal_progress(bool quiet);
-void finish_progress(bool quiet);
+// Progress on stderr. The --progress option: "terminal" (a line redrawn in
+// place, "\rsearch    42.0%  ETA 1m05s", only when stderr is a terminal),
+// "json" (one JSON object per line, always: README "Progress") or "none".
+using ProgressSink = std::function<void(const std::string& phase, double fraction)>;
+void add_progress_option(CLI::App& cmd, std::string& mode);
+// The sink for a mode (empty for "none", and for "terminal" off a
+// terminal). Lines are throttled to 10 a second besides each phase's first
+// and last; fractions never go backwards.
+ProgressSink progress_sink(const std::string& mode, std::ostream& out = std::cerr);
+// finish_progress() clears the terminal's line.
+void finish_progress(const std::string& mode);
 // "search, refine", or "nothing".
 std::string finished_phases(const RunReport& report);
 

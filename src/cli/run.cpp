@@ -2,8 +2,13 @@
 // `limbmatch validate JOB` (check a job and say how large its grid is).
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <mutex>
 
 #include "commands.hpp"
 #include "interrupt.hpp"
@@ -23,22 +28,94 @@ std::optional<int> threads_override(int threads) {
   return threads >= 0 ? std::optional<int>(threads) : std::nullopt;
 }
 
+const char* const kExitCodes =
+    "0 success; 1 the run failed or was interrupted (Ctrl-C); 2 bad input (the problems are "
+    "named by JSON path on stderr) or a bad command line";
+
+std::string help_footer(const std::string& example, const std::string& input,
+                        const std::string& exit_codes) {
+  return "\nExample:\n  " + example + "\n\nInput:\n  " + input + "\n\nExit codes:\n  " +
+         exit_codes + "\n";
+}
+
+void add_progress_option(CLI::App& cmd, std::string& mode) {
+  cmd.add_option("--progress", mode,
+                 "progress on stderr: terminal (default: a line redrawn in place, only when "
+                 "stderr is a terminal), json (one JSON object per line, always; see README "
+                 "\"Progress\") or none")
+      ->check(CLI::IsMember({"terminal", "json", "none"}));
+}
+
 namespace {
 
-bool show_progress(bool quiet) { return !quiet && ::isatty(STDERR_FILENO); }
+using Clock = std::chrono::steady_clock;
+
+bool show_terminal(const std::string& mode) {
+  return mode == "terminal" && ::isatty(STDERR_FILENO);
+}
+
+// "1h02m", "3m05s", "42s"; "?" while unknown.
+std::string eta_text(double s) {
+  if (!(s >= 0.0) || !std::isfinite(s)) return "?";
+  const long t = std::lround(s);
+  char text[32];
+  if (t >= 3600)
+    std::snprintf(text, sizeof text, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else if (t >= 60)
+    std::snprintf(text, sizeof text, "%ldm%02lds", t / 60, t % 60);
+  else
+    std::snprintf(text, sizeof text, "%lds", t);
+  return text;
+}
 
 }  // namespace
 
-std::function<void(const std::string&, double)> terminal_progress(bool quiet) {
-  if (!show_progress(quiet)) return {};
-  return [](const std::string& phase, double f) {
-    std::fprintf(stderr, "\r%-8s %5.1f%%", phase.c_str(), 100.0 * f);
-    std::fflush(stderr);
+ProgressSink progress_sink(const std::string& mode, std::ostream& out) {
+  if (mode != "json" && !show_terminal(mode)) return {};
+  struct State {
+    std::mutex mutex;
+    Clock::time_point run_start = Clock::now(), phase_start = run_start, last_line{};
+    std::string phase;
+    double fraction = 0.0;
+  };
+  auto state = std::make_shared<State>();
+  const bool json = mode == "json";
+  return [state, json, &out](const std::string& phase, double f) {
+    std::lock_guard<std::mutex> lock(state->mutex);
+    const auto now = Clock::now();
+    const bool starts = phase != state->phase;
+    if (starts) {
+      state->phase = phase;
+      state->phase_start = now;
+      state->fraction = 0.0;
+    }
+    f = std::clamp(f, state->fraction, 1.0);  // never backwards
+    const bool ends = f >= 1.0 && state->fraction < 1.0;
+    state->fraction = f;
+    // At most 10 lines a second, besides each phase's first and last.
+    if (!starts && !ends && now - state->last_line < std::chrono::milliseconds(100)) return;
+    state->last_line = now;
+    const double elapsed = std::chrono::duration<double>(now - state->phase_start).count();
+    // Linear in work, so the rate so far predicts the rest.
+    const double eta = f >= 1.0 ? 0.0 : f > 0.0 ? elapsed * (1.0 - f) / f : -1.0;
+    if (json) {
+      Json line = {{"phase", phase},
+                   {"fraction", f},
+                   {"elapsed", elapsed},
+                   {"eta", eta >= 0.0 ? Json(eta) : Json(nullptr)},
+                   {"run_elapsed", std::chrono::duration<double>(now - state->run_start).count()}};
+      out << line.dump() << '\n' << std::flush;
+    } else {
+      out << "\r" << phase << std::string(phase.size() < 8 ? 8 - phase.size() : 0, ' ');
+      char pct[16];
+      std::snprintf(pct, sizeof pct, " %5.1f%%", 100.0 * f);
+      out << pct << "  ETA " << eta_text(eta) << "      " << std::flush;
+    }
   };
 }
 
-void finish_progress(bool quiet) {
-  if (show_progress(quiet)) std::fprintf(stderr, "\r%-20s\r", "");
+void finish_progress(const std::string& mode) {
+  if (show_terminal(mode)) std::fprintf(stderr, "\r%-40s\r", "");
 }
 
 std::string finished_phases(const RunReport& report) {
@@ -49,18 +126,26 @@ std::string finished_phases(const RunReport& report) {
 
 void add_run(CLI::App& app, Action& action) {
   struct Args {
-    std::string job, out;
+    std::string job, out, progress = "terminal";
     int threads = -1;
     bool quiet = false, force = false;
   };
   auto args = std::make_shared<Args>();
   auto* run = app.add_subcommand(
       "run", "Run a design job: search, refine, verify by simulation, write results to --out");
+  run->footer(help_footer(
+      "limbmatch run problems/sys_h_kinematic.json --out results --progress json",
+      "a design job (JSON, \"limbmatch\": 1; schema/job.schema.json, README \"Design jobs\"): "
+      "reference, design space, match, search, objectives, refine, verify, output. Writes "
+      "results.json, designs.csv, trajectory_*.csv and manifest.json to --out.",
+      kExitCodes));
   run->add_option("JOB", args->job, "design job file (JSON)")->required();
   run->add_option("--out", args->out, "output directory (created; files are replaced whole)")
       ->required();
   add_threads_option(*run, args->threads);
-  run->add_flag("--quiet", args->quiet, "no progress on stderr");
+  run->add_flag("--quiet", args->quiet, "no progress or summary on stderr (--progress json "
+                                        "still prints its lines)");
+  add_progress_option(*run, args->progress);
   run->add_flag("--force", args->force, "run even a grid larger than search.max_points");
   run->callback([&action, args] {
     action = [args] {
@@ -71,14 +156,16 @@ void add_run(CLI::App& app, Action& action) {
       options.force = args->force;
       options.force_hint = "--force";
       options.output_dir = args->out;
-      options.progress = terminal_progress(args->quiet);
+      const std::string progress =
+          args->quiet && args->progress == "terminal" ? "none" : args->progress;
+      options.progress = progress_sink(progress);
       options.cancel = &cancel;
       RunReport report;
       {
         const InterruptScope interrupts(cancel);
         report = run_job(job, options);
       }
-      finish_progress(args->quiet);
+      finish_progress(progress);
       if (!report.threads.note.empty() && !args->quiet)
         std::cerr << "limbmatch: " << report.threads.note << '\n';
       if (report.cancelled) {
@@ -104,6 +191,14 @@ void add_run(CLI::App& app, Action& action) {
   auto vargs = std::make_shared<Args>();
   auto* validate = app.add_subcommand(
       "validate", "Check a design job and print the grid size it would test (JSON)");
+  validate->footer(help_footer(
+      "limbmatch validate problems/sys_h_kinematic_grid.json",
+      "a design job (JSON, as for run; schema/job.schema.json). Prints valid, grid_points, "
+      "max_points, within_max_points, estimated_search_seconds (on the job's threads), match "
+      "and method, and the refusal when the grid is too large.",
+      "0 success: the job is valid (even with a grid larger than max_points: see "
+      "within_max_points); "
+      "2 bad input (every problem named by JSON path on stderr) or a bad command line"));
   validate->add_option("JOB", vargs->job, "design job file (JSON)")->required();
   validate->callback([&action, vargs] {
     action = [vargs] {

@@ -19,11 +19,18 @@ void add_search(CLI::App& app, Action& action) {
   auto file = std::make_shared<std::string>();
   auto threads = std::make_shared<int>(-1);
   auto force = std::make_shared<bool>(false);
+  auto progress = std::make_shared<std::string>("terminal");
+  cmd->footer(help_footer(
+      "limbmatch search problems/sys_h_kinematic.json --threads 2 > summary.json",
+      "a design job (JSON, \"limbmatch\": 1; schema/job.schema.json, README \"Design search\"); "
+      "its verify and output sections are not used.",
+      kExitCodes));
   cmd->add_option("JOB", *file, "design job file")->required();
   add_threads_option(*cmd, *threads);
   cmd->add_flag("--force", *force, "search even a grid larger than the job's max_points");
-  cmd->callback([&action, file, threads, force] {
-    action = [file, threads, force] {
+  add_progress_option(*cmd, *progress);
+  cmd->callback([&action, file, threads, force, progress] {
+    action = [file, threads, force, progress] {
       const Job job = load_job(*file);
       Cancellation cancel;
       RunOptions options;
@@ -31,14 +38,14 @@ void add_search(CLI::App& app, Action& action) {
       options.force = *force;
       options.force_hint = "--force";
       options.verify = false;
-      options.progress = terminal_progress(false);
+      options.progress = progress_sink(*progress);
       options.cancel = &cancel;
       RunReport report;
       {
         const InterruptScope interrupts(cancel);
         report = run_job(job, options);
       }
-      finish_progress(false);
+      finish_progress(*progress);
       if (!report.threads.note.empty()) std::cerr << "limbmatch: " << report.threads.note << '\n';
       if (report.cancelled) {
         std::cerr << "limbmatch: interrupted; finished: " << finished_phases(report)

@@ -18,6 +18,12 @@ void add_simulate(CLI::App& app, Action& action) {
   auto file = std::make_shared<std::string>();
   auto csv = std::make_shared<std::string>();
   auto path = std::make_shared<std::string>("bodies");
+  cmd->footer(help_footer(
+      "limbmatch simulate problems/sys_h_swing.json --csv swing.csv",
+      "a simulation file (JSON): {\"limb\": <limb object, as in limb files>, \"scenario\": "
+      "{initial state, duration, sample_interval, gravity, ...}} (README \"Simulating a swing\").",
+      "0 success; 1 the integration failed, ran out of steps or was interrupted (Ctrl-C); 2 bad "
+      "input (named by JSON path on stderr) or a bad command line"));
   cmd->add_option("FILE", *file, "JSON file {\"limb\": <limb object>, \"scenario\": {...}}")
       ->required();
   cmd->add_option("--csv", *csv, "also write the samples as CSV (with a header row) to this file");

@@ -100,7 +100,7 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
   Poller poller;
   poller.callback = progress;
   poller.cancel = cancel;
-  poller.total = std::max<std::size_t>(1, (ta.empty() ? 1 : ta[0].count) + (sa.empty() ? 1 : sa[0].count));
+  poller.total = std::max(1.0, static_cast<double>(plan.thigh_grid) + static_cast<double>(plan.shank_grid));
   if (options.method == SearchMethod::grid) {
     plan.rule = PairRule::residual;
   } else if (options.solve == SolveFor::positions) {

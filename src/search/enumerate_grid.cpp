@@ -41,7 +41,7 @@ void grid_link(const DesignLink& link, const std::vector<GridAxis>& axes, const 
       }
     };
     rec(1, static_cast<std::uint64_t>(i0) * stride[0]);
-    if (!stop) poller.finished_one();
+    if (!stop) poller.finished_one(stride[0]);
   });
 }
 

@@ -31,6 +31,46 @@ std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
   return a * b;
 }
 
+SearchWork search_work(const DesignSpace& space, const MatchSpec& match,
+                       const SearchOptions& options, double solutions) {
+  // The constants and how they were calibrated: search.hpp.
+  const double tuples = static_cast<double>(link_grid_size(space.thigh, match, options)) +
+                        static_cast<double>(link_grid_size(space.shank, match, options));
+  const double points = static_cast<double>(grid_points(space, match, options));
+  SearchWork w;
+  if (options.method == SearchMethod::grid) {
+    w.plan = 2e-7 * tuples;
+    w.visit = 3e-8 * points * options.tolerance * options.tolerance;
+  } else {
+    if (solutions < 0.0) solutions = 0.15 * points;
+    w.plan = 1e-7 * tuples;
+    w.visit = 1.5e-8 * points + 3e-7 * solutions;
+  }
+  return w;
+}
+
+double estimated_search_seconds(const DesignSpace& space, const Coefficients& target,
+                                const MatchSpec& match, const SearchOptions& options,
+                                int threads) {
+  double solutions = -1.0;
+  // The exact count plans the rows without keeping them: cheap up to some
+  // ten million tuples (a 1 mm grid of Sys H has 240,000).
+  const double tuples = static_cast<double>(link_grid_size(space.thigh, match, options)) +
+                        static_cast<double>(link_grid_size(space.shank, match, options));
+  if (options.method == SearchMethod::eliminate && match.level != MatchLevel::similar &&
+      tuples <= 1e7) {
+    try {
+      SearchOptions o = options;
+      o.threads = threads;
+      solutions = static_cast<double>(count_solutions(space, target, match, o).solutions);
+    } catch (const std::exception&) {
+      solutions = -1.0;  // an invalid search: the model's density
+    }
+  }
+  const SearchWork w = search_work(space, match, options, solutions);
+  return 1e-4 + (w.plan + w.visit) / static_cast<double>(std::max(1, threads));
+}
+
 namespace {
 
 // A well-mixed hash of the grid index: the sample is the solutions with the
@@ -248,9 +288,13 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
   tbb::task_arena arena(resolve_threads(options.threads).used);
   out.threads = arena.max_concurrency();
   arena.execute([&] {
-    // Progress: planning is the first half, the pairs the second.
+    // Progress linear in work: the planning's share is its tuples' cost
+    // against that of the pairs expected (search_work_model), the rest the
+    // pairs visited once their number is known.
+    const SearchWork work = search_work(space, match, options);
+    const double plan_share = work.plan / std::max(1e-300, work.plan + work.visit);
     const ProgressCallback plan_progress = [&](double f) {
-      if (progress && *progress) (*progress)(0.5 * f);
+      if (progress && *progress) (*progress)(plan_share * f);
     };
     const EnumerationPlan plan =
         plan_enumeration(space, target, match, options, true, &plan_progress, cancel);
@@ -263,7 +307,7 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
     Keeper init;
     init.best.resize(objectives.size());
     for (std::size_t i = 0; i < objectives.size(); ++i) init.best[i].objective = objectives[i];
-    std::atomic<std::size_t> done{0};
+    std::size_t done = 0;  // shank candidates visited, under progress_mutex
     std::mutex progress_mutex;
     const std::size_t total = plan.shank.size();
     // One Keeper per thread, kept across its chunks (a fresh one per chunk
@@ -278,12 +322,14 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
                         visit_solutions(plan, r.begin(), r.end(),
                                         [&](const SolutionView& v) { keep(ctx, v, k, x); },
                                         cancel);
-                        const std::size_t now = done += r.size();
-                        if (progress && *progress) {
-                          std::lock_guard<std::mutex> lock(progress_mutex);
-                          (*progress)(0.5 + 0.5 * static_cast<double>(now) /
-                                                static_cast<double>(total));
-                        }
+                        // Every shank candidate meets every thigh row: the
+                        // pairs visited are proportional to the candidates.
+                        std::lock_guard<std::mutex> lock(progress_mutex);
+                        done += r.size();
+                        if (progress && *progress)
+                          (*progress)(plan_share + (1.0 - plan_share) *
+                                                       static_cast<double>(done) /
+                                                       static_cast<double>(total));
                       });
     // Checked after the loop: a request that came after the last pair still
     // marks the summary (conservatively) as partial.

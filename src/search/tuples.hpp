@@ -16,16 +16,18 @@
 
 namespace limbmatch::detail {
 
-// Progress and cancellation of the planning phase. Progress goes to the sink
-// per finished outer grid value and, inside long inner loops, every 2^16
-// tuples; the token is polled every 2^8 tuples (a few microseconds of work),
+// Progress and cancellation of the planning phase. Progress is counted in
+// tuples (both links' grids together, `total`): each finished outer grid
+// value adds the tuples under it, so the fraction is linear in the tuples
+// enumerated whichever link they belong to. It goes to the sink per finished
+// outer value and, inside long inner loops, every 2^16 tuples; the token is polled every 2^8 tuples (a few microseconds of work),
 // and a worker that sees it returns: the outer values not yet started return
 // at their first check, so the parallel loops end within that much work.
 struct Poller {
   const ProgressCallback* callback = nullptr;
   const Cancellation* cancel = nullptr;
-  std::size_t total = 1;  // outer grid values of both links
-  std::atomic<std::size_t> done{0};
+  double total = 1.0;  // tuples of both links' grids
+  std::atomic<std::uint64_t> done{0};  // tuples under the outer values finished
   std::mutex mutex;
   std::atomic<bool> cut{false};  // some worker stopped early: the plan is partial
 
@@ -37,10 +39,11 @@ struct Poller {
   void report() {
     if (!callback || !*callback) return;
     std::lock_guard<std::mutex> lock(mutex);
-    (*callback)(std::min(1.0, static_cast<double>(done.load()) / static_cast<double>(total)));
+    (*callback)(std::min(1.0, static_cast<double>(done.load()) / total));
   }
-  void finished_one() {
-    ++done;
+  // One outer grid value finished, with the `tuples` under it.
+  void finished_one(std::uint64_t tuples) {
+    done += tuples;
     report();
   }
   // Called once per tuple; true when the worker should stop.
@@ -110,7 +113,7 @@ void for_each_tuple(const std::vector<std::size_t>& vars, const std::vector<Grid
       make(static_cast<std::uint64_t>(i0) * inner + k, x, sink);
       if (poller.tick(k)) return;
     }
-    poller.finished_one();
+    poller.finished_one(inner);
   });
 }
 

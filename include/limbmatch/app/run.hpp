@@ -46,7 +46,8 @@ struct PhaseTime {
 struct GridSize {
   std::uint64_t points = 0;
   double max_points = 0.0;
-  double estimated_seconds = 0.0;  // a rough, pessimistic estimate of the search's time [s]
+  double estimated_seconds = 0.0;  // the search's time on the job's threads [s]
+                                   // (estimated_search_seconds, search.hpp)
   bool within = true;              // points <= max_points
   std::string message;             // when not within: why the run is refused and what to do
 };
@@ -66,7 +67,11 @@ struct RunOptions {
   // finished; empty = write nothing.
   std::string output_dir;
   // A progress sink: (phase, fraction of it done), from any thread
-  // (serialised). May be empty.
+  // (serialised). May be empty. The phases are "search", "refine", "verify"
+  // and "write", in that order, each that runs; each reports 0 as it starts
+  // and 1 once finished, and between them a fraction linear in its work
+  // (search: tuples enumerated, then pairs visited; refine: solves; verify:
+  // designs, each a swing per scenario; write: files staged).
   std::function<void(const std::string& phase, double fraction)> progress;
   const Cancellation* cancel = nullptr;  // null = never cancelled
   // How `force` is given where the user is, for the grid-size refusal's

@@ -53,6 +53,33 @@ struct SearchSummary {
                                      // covers only part of the grid
 };
 
+// The search's work model: how many seconds of one worker thread its two
+// stages take. The planning enumerates the tuples of both links' grids; the
+// visit tests (thigh row, shank candidate) pairs and keeps the solutions.
+// eliminate: every tuple is a row, so the pairs are the grid points:
+//   plan = 1e-7 s x tuples, visit = 1.5e-8 s x points + 3e-7 s x solutions;
+// grid: pruning leaves the pairs near the target, a share of the points
+// that grows as the square of the tolerance:
+//   plan = 2e-7 s x tuples, visit = 3e-8 s x points x tolerance^2.
+// Calibrated on 2 cores (benchmarks/estimate/estimate_vs_measured.py, the
+// shipped jobs and Sys H grids of 2-50 mm, tolerances 1e-3 and 1e-2: every
+// estimate within 3x of the measured search time). `solutions` < 0 =
+// unknown: 0.15 per grid point (Sys H's kinematic density).
+struct SearchWork {
+  double plan = 0.0;   // [s of one thread]
+  double visit = 0.0;  // [s of one thread]
+};
+SearchWork search_work(const DesignSpace& space, const MatchSpec& match,
+                       const SearchOptions& options, double solutions = -1.0);
+
+// The seconds a search should take on `threads` threads: 0.1 ms of fixed
+// costs plus search_work over the threads, the solutions counted exactly
+// where that is cheap (eliminate, kinematic or full: count_solutions, from
+// the rows alone). Positive, and non-decreasing in the grid's size.
+double estimated_search_seconds(const DesignSpace& space, const Coefficients& target,
+                                const MatchSpec& match, const SearchOptions& options,
+                                int threads);
+
 // Grid points the search would cover: the product of the number of grid
 // values of every gridded variable. Throws nothing; 0 for an empty space.
 std::uint64_t grid_points(const DesignSpace& space, const MatchSpec& match,
