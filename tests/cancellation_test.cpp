@@ -279,8 +279,8 @@ TEST(Cancellation, RunStopsBetweenRefinementSolves) {
   RunOptions options;
   options.threads = 2;
   options.cancel = &token;
-  options.progress = [&](const std::string& phase, double) {
-    if (phase == "refine") token.request();
+  options.progress = [&](const std::string& phase, double f) {
+    if (phase == "refine" && f > 0.0) token.request();  // not at the phase's start (0)
   };
   const RunReport r = run_job(job, options);
   EXPECT_TRUE(r.cancelled);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 
 #include "limbmatch/app/results.hpp"
 #include "limbmatch/io/output_files.hpp"
@@ -63,17 +64,23 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   const SearchJob& s = job.search;
   const Cancellation* cancel = options.cancel;
   // Every phase reports 0 as it starts and 1 once it has finished (not when
-  // cancelled), whatever it reports between.
+  // cancelled), whatever it reports between; the 1 is added only when the
+  // phase did not report it itself (a phase with no work).
+  auto last = std::make_shared<double>(0.0);  // the running phase's last fraction
   auto progress_of = [&](const char* phase) {
     ProgressCallback p;
+    *last = 0.0;
     if (options.progress) {
       options.progress(phase, 0.0);
-      p = [&options, phase](double f) { options.progress(phase, f); };
+      p = [&options, phase, last](double f) {
+        *last = f;  // the callbacks are serialised
+        options.progress(phase, f);
+      };
     }
     return p;
   };
   auto finished = [&](const char* phase) {
-    if (options.progress) options.progress(phase, 1.0);
+    if (options.progress && *last < 1.0) options.progress(phase, 1.0);
     report.finished.push_back(phase);
   };
 
