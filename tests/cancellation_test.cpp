@@ -122,7 +122,9 @@ TEST(Cancellation, SearchVisitStopsPromptly) {
     progress_at_request = std::max(progress_at_request, progress.load());
     return s.cancelled;
   });
-  EXPECT_GT(progress_at_request, 0.5);  // past the planning half
+  // Past the planning, whose share of the work (search_work) is small here.
+  const SearchWork w = search_work(job.space, job.match, job.options);
+  EXPECT_GT(progress_at_request, w.plan / (w.plan + w.visit));
 }
 
 TEST(Cancellation, CountStopsPromptly) {
@@ -290,8 +292,8 @@ TEST(Cancellation, RunStopsBetweenRefinementSolves) {
   RunOptions options;
   options.threads = 2;
   options.cancel = &token;
-  options.progress = [&](const std::string& phase, double) {
-    if (phase == "refine") token.request();
+  options.progress = [&](const std::string& phase, double f) {
+    if (phase == "refine" && f > 0.0) token.request();  // not at the phase's start (0)
   };
   const RunReport r = run_job(job, options);
   EXPECT_TRUE(r.cancelled);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 
 #include "limbmatch/app/results.hpp"
 #include "limbmatch/io/output_files.hpp"
@@ -26,14 +27,6 @@ KeptDesign kept_from(const DesignSpace& space, const DesignVector& x, double lam
   return k;
 }
 
-// A rough, deliberately pessimistic cost per grid point of each method,
-// measured on a 2-core machine (benchmarks/enumerate_bench), used only to say
-// how long a refused grid would take.
-double estimated_seconds(const SearchJob& job, std::uint64_t points) {
-  const double per_point = job.options.method == SearchMethod::grid ? 2e-9 : 2e-8;
-  return static_cast<double>(points) * per_point;
-}
-
 std::string short_number(double x) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3g", x);
@@ -47,7 +40,9 @@ GridSize grid_size(const Job& job, std::string_view force_hint) {
   GridSize g;
   g.points = grid_points(s.space, s.match, s.options);
   g.max_points = s.options.max_points;
-  g.estimated_seconds = estimated_seconds(s, g.points);
+  // On the threads the run would use (the job's search.threads).
+  g.estimated_seconds = estimated_search_seconds(s.space, s.target, s.match, s.options,
+                                                 resolve_threads(s.options.threads).used);
   g.within = static_cast<double>(g.points) <= g.max_points;
   if (!g.within)
     g.message = "the grid has " + std::to_string(g.points) + " points (roughly " +
@@ -97,10 +92,25 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   report.run_id = new_run_id();
   const SearchJob& s = job.search;
   const Cancellation* cancel = options.cancel;
+  // Every phase reports 0 as it starts and 1 once it has finished (not when
+  // cancelled), whatever it reports between; the 1 is added only when the
+  // phase did not report it itself (a phase with no work).
+  auto last = std::make_shared<double>(0.0);  // the running phase's last fraction
   auto progress_of = [&](const char* phase) {
     ProgressCallback p;
-    if (options.progress) p = [&options, phase](double f) { options.progress(phase, f); };
+    *last = 0.0;
+    if (options.progress) {
+      options.progress(phase, 0.0);
+      p = [&options, phase, last](double f) {
+        *last = f;  // the callbacks are serialised
+        options.progress(phase, f);
+      };
+    }
     return p;
+  };
+  auto finished = [&](const char* phase) {
+    if (options.progress && *last < 1.0) options.progress(phase, 1.0);
+    report.finished.push_back(phase);
   };
 
   // Validate: one thread count for every phase, and the grid-size check.
@@ -127,7 +137,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     report.cancelled = true;
     return report;
   }
-  report.finished.push_back("search");
+  finished("search");
 
   for (const auto& b : report.summary.best)
     if (b.found) report.designs.push_back({"best:" + b.objective.name(), "grid", b.design, {}, {}});
@@ -157,7 +167,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       report.cancelled = true;
       return report;
     }
-    report.finished.push_back("refine");
+    finished("refine");
   }
 
   report.headlines = headlines(s, report);
@@ -180,7 +190,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       report.cancelled = true;
       return report;
     }
-    report.finished.push_back("verify");
+    finished("verify");
   }
 
   // A request that came after the last phase still stops the writing.
@@ -197,7 +207,7 @@ RunReport run_job(const Job& job, const RunOptions& options) {
       return report;
     }
     report.interrupted_while_publishing = cancelled(cancel);
-    report.finished.push_back("write");
+    finished("write");
   }
   return report;
 }

@@ -107,6 +107,7 @@ Json search_summary_json(const DesignSpace& space, const Coefficients& target,
     }
     j["best"].push_back(o);
   }
+  j["pareto_count"] = s.pareto_count;
   j["pareto"] = Json::array();
   for (const auto& d : s.pareto)
     j["pareto"].push_back(design_json(space, target, match, d, healthy_mass));
