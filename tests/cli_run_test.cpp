@@ -294,10 +294,9 @@ struct Interrupted {
   double seconds = -1.0;
 };
 
-Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::milliseconds delay,
-                            const std::string& log) {
+// Starts `limbmatch ARGS`, its stderr to `log` and stdout to `log`.out.
+pid_t start_cli(const std::vector<std::string>& args, const std::string& log) {
   const pid_t pid = ::fork();
-  if (pid < 0) return {};
   if (pid == 0) {
     std::freopen(log.c_str(), "w", stderr);
     std::freopen((log + ".out").c_str(), "w", stdout);
@@ -307,6 +306,13 @@ Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::m
     ::execv(LIMBMATCH_CLI, argv.data());
     std::_Exit(127);
   }
+  return pid;
+}
+
+Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::milliseconds delay,
+                            const std::string& log) {
+  const pid_t pid = start_cli(args, log);
+  if (pid < 0) return {};
   std::this_thread::sleep_for(delay);
   const auto sent = std::chrono::steady_clock::now();
   ::kill(pid, SIGINT);
@@ -394,20 +400,6 @@ std::string staging_left(const std::string& dir) {
     if (n.rfind(".limbmatch-staging.", 0) == 0 || n.find(".tmp.") != std::string::npos) return n;
   }
   return "";
-}
-
-pid_t start_cli(const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen(log.c_str(), "w", stderr);
-    std::freopen((log + ".out").c_str(), "w", stdout);
-    std::vector<char*> argv{const_cast<char*>(LIMBMATCH_CLI)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(LIMBMATCH_CLI, argv.data());
-    std::_Exit(127);
-  }
-  return pid;
 }
 
 // SIGKILL at moments spread over a run, most in its write phase: the
