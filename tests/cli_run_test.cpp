@@ -381,6 +381,21 @@ TEST(RunCli, InterruptedSearchPhaseExitsPromptly) {
                           "nothing; nothing printed");
 }
 
+// Under AddressSanitizer a run is about ten times slower: the signal trials
+// below take fewer samples of the moments there (they test signals and
+// files, which the sanitizers do not change).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 // A design job whose write phase is a good part of its run: fine-sampled
 // trajectories of every objective's best design.
 std::string job_with_large_trajectories() {
@@ -420,7 +435,7 @@ TEST(RunCli, KilledAnyTimeNeverLeavesTwoRunsFilesAsOneSet) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(check_output_set(dir, &previous).empty());
   int whole_previous = 0, whole_new = 0, no_manifest = 0;
-  constexpr int kTrials = 12;
+  constexpr int kTrials = kSanitized ? 4 : 12;
   for (int i = 0; i < kTrials; ++i) {
     const pid_t pid = start_cli({"run", job, "--out", dir, "--quiet"}, dir + ".log");
     ASSERT_GT(pid, 0);
@@ -460,7 +475,7 @@ TEST(RunCli, InterruptedWhileWritingCompletesTheSetOrKeepsThePreviousOne) {
   const double run_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int kept = 0, completed = 0;
-  constexpr int kTrials = 10;
+  constexpr int kTrials = kSanitized ? 4 : 10;
   for (int i = 0; i < kTrials; ++i) {
     std::string previous;
     ASSERT_TRUE(check_output_set(dir, &previous).empty());

@@ -160,8 +160,13 @@ Scenario eventful_scenario(Rng& rng, const Limb& limb) {
   sc.duration = 1.0;
   sc.sample_interval = 0.01;
   const double reach = limb.thigh.length + limb.shank.length;
-  sc.surfaces = {make_wall(uniform(rng, 0.3, 0.9) * reach, uniform(rng, 0.0, 1.0),
+  sc.surfaces = {make_wall(uniform(rng, 0.3, 0.9) * reach, uniform(rng, 0.3, 1.0),
                            between(rng, 0, 1) ? KneeImpact::rigid : KneeImpact::impulse)};
+  // The first six events only: a foot that bounces ever closer to rest
+  // against the wall (a Zeno sequence) ends in resting_contact after a
+  // number of bounces that round-off decides (14 on one build, 15 on
+  // another for the same limb), which is no property of the two paths.
+  sc.stop.after_events = 6;
   // A start with the foot in the wall is refused: move the hip back until
   // the foot is free.
   const SwingModel m = swing_model(limb, sc.gravity);
