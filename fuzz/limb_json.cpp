@@ -13,13 +13,7 @@ using namespace limbmatch;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fuzz::run([&] {
     const Json doc = parse_json_text(fuzz::text(data, size), "limb.json");
-    Diagnostics diag;
-    Limb limb;
-    if (doc.is_object() && doc.contains("reference") && !doc.contains("thigh"))
-      limb = parse_reference(doc["reference"], "reference", diag);
-    else
-      limb = parse_limb(doc, "", diag);
-    diag.throw_if_any("limb.json");
+    const Limb limb = parse_limb_document(doc, "limb.json");
 
     fuzz::check(validate(limb).empty(), "an accepted limb fails validate()");
     for (double c : to_array(coefficients(limb)))

@@ -73,8 +73,7 @@ Json headlines_json(const Job& job, const RunReport& report) {
       j["total_mass"] = d.design.total_mass;
       j["prosthesis_mass"] = design_prosthesis_mass(s.space, d.design.x);
       if (healthy > 0.0)
-        j["saving"] = {{"kg", healthy - d.design.total_mass},
-                       {"percent", 100.0 * (healthy - d.design.total_mass) / healthy}};
+        j["saving"] = saving_json(healthy, d.design.total_mass);
       if (d.verification) j["verified"] = d.verification->verified;
     }
     if (h.grid != Headline::none)
@@ -85,8 +84,8 @@ Json headlines_json(const Job& job, const RunReport& report) {
   return out;
 }
 
-Json reported_design_json(const SearchJob& s, const ReportedDesign& d) {
-  Json dj = design_json(s.space, s.target, s.match, d.design, total_mass(s.reference));
+Json reported_design_json(const SearchJob& s, const ReportedDesign& d, double healthy_mass) {
+  Json dj = design_json(s.space, s.target, s.match, d.design, healthy_mass);
   dj["label"] = d.label;
   dj["origin"] = d.origin;
   if (d.refine) {
@@ -146,8 +145,9 @@ Json results_head(const Job& job, const RunReport& report) {
 
 void write_pareto(JsonWriter& w, const SearchJob& s, const SearchSummary& summary) {
   w.begin_array();
+  const double healthy = total_mass(s.reference);
   for (const KeptDesign& d : summary.pareto)
-    w.value(design_json(s.space, s.target, s.match, d, total_mass(s.reference)));
+    w.value(design_json(s.space, s.target, s.match, d, healthy));
   w.end_array();
 }
 
@@ -171,9 +171,10 @@ void write_members(JsonWriter& w, const Json& head, const std::string& array_key
 Json results_json(const Job& job, const RunReport& report) {
   const SearchJob& s = job.search;
   Json j = results_head(job, report);
+  const double healthy = total_mass(s.reference);
   for (const KeptDesign& d : report.summary.pareto)
-    j["search"]["pareto"].push_back(design_json(s.space, s.target, s.match, d, total_mass(s.reference)));
-  for (const ReportedDesign& d : report.designs) j["designs"].push_back(reported_design_json(s, d));
+    j["search"]["pareto"].push_back(design_json(s.space, s.target, s.match, d, healthy));
+  for (const ReportedDesign& d : report.designs) j["designs"].push_back(reported_design_json(s, d, healthy));
   return j;
 }
 
@@ -186,7 +187,8 @@ void write_results_json(std::ostream& os, const Job& job, const RunReport& repor
     w.key(k);
     if (k == "designs") {
       w.begin_array();
-      for (const ReportedDesign& d : report.designs) w.value(reported_design_json(s, d));
+      const double healthy = total_mass(s.reference);
+      for (const ReportedDesign& d : report.designs) w.value(reported_design_json(s, d, healthy));
       w.end_array();
     } else if (k == "search") {
       write_members(w, v, "pareto", [&] { write_pareto(w, s, report.summary); });

@@ -16,6 +16,11 @@ Json coefficients_json(const CoefficientArray& v) {
 
 }  // namespace
 
+Json saving_json(double healthy_mass, double total_mass) {
+  return {{"kg", healthy_mass - total_mass},
+          {"percent", 100.0 * (healthy_mass - total_mass) / healthy_mass}};
+}
+
 Json design_limb_json(const DesignSpace& space, const DesignVector& x) {
   const Limb limb = realize(space, x);
   return {{"thigh", link_to_json(limb.thigh, space.thigh.mass_roles, space.thigh.segment_roles)},
@@ -43,8 +48,7 @@ Json design_json(const DesignSpace& space, const Coefficients& target, const Mat
   j["total_mass"] = design.total_mass;
   j["prosthesis_mass"] = design_prosthesis_mass(space, design.x);
   if (!std::isnan(healthy_mass) && healthy_mass > 0.0)
-    j["saving"] = {{"kg", healthy_mass - design.total_mass},
-                   {"percent", 100.0 * (healthy_mass - design.total_mass) / healthy_mass}};
+    j["saving"] = saving_json(healthy_mass, design.total_mass);
   j["mass_ratio"] = design.mass_ratio;
   j["lambda"] = design.lambda;
   const Coefficients c = coefficients(realize(space, design.x));

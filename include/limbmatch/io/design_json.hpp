@@ -34,6 +34,10 @@ Json search_summary_json(const DesignSpace& space, const Coefficients& target,
                          const MatchSpec& match, const SearchSummary& summary,
                          double healthy_mass = std::numeric_limits<double>::quiet_NaN());
 
+// What a design of `total_mass` saves against the healthy leg of mass
+// `healthy_mass` (> 0): {"kg", "percent"}, positive when lighter.
+Json saving_json(double healthy_mass, double total_mass);
+
 // The realized design as a limb-file object, fixed parts with their roles.
 Json design_limb_json(const DesignSpace& space, const DesignVector& x);
 
