@@ -25,7 +25,7 @@ limbmatch_layer(search
           search/enumerate_grid.cpp search/enumerate_eliminate.cpp search/enumerate_positions.cpp
           search/link_algebra.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
-          search/ipopt_module.cpp search/multistart.cpp
+          search/ipopt_module.cpp search/multistart.cpp search/feasibility.cpp
   LAYERS model
   PRIVATE TBB::tbb NLopt::nlopt ${CMAKE_DL_LIBS})
 include(${PROJECT_SOURCE_DIR}/cmake/ipopt_module.cmake)

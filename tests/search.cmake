@@ -18,3 +18,5 @@ foreach(suite refine search_json)
 endforeach()
 limbmatch_test(link_algebra_test)
 limbmatch_test(search_validate_test)
+# Why a search finds no design.
+limbmatch_test(feasibility_test)

@@ -57,6 +57,13 @@ TEST(ValidateDesignSpace, OneCasePerRule) {
                           "thigh.free[1].offset", "inverted"));
   EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.shank.free[0].position = {0.6, 0.7}; }),
                           "shank.free[0].position", "starts beyond the link (length 0.5 m)"));
+  // A range reaching past the end is an error, not clipped; one ending at
+  // the end is fine.
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.shank.free[0].position = {0.0, 0.55}; }),
+                          "shank.free[0].position", "reaches past the end of the link"));
+  EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.thigh.free[1].position = {0.0, 0.61}; }),
+                          "thigh.free[1].offset", "end it at 0.6 or less"));
+  EXPECT_TRUE(with([](DesignSpace& s) { s.shank.free[0].position = {0.0, 0.5}; }).empty());
   // Fixed parts lie on the design link (its length, whatever fixed.length says).
   EXPECT_TRUE(one_problem(with([](DesignSpace& s) { s.thigh.fixed.masses = {{1.0, 0.7}}; }),
                           "thigh.fixed.masses[0].position", "[0, 0.6] m; got 0.7"));
@@ -116,7 +123,11 @@ TEST(EntryChecks, DesignVectorsOfTheWrongLengthAreRefused) {
 // A report of 100,000 problems was 100,000 lines long.
 TEST(InputErrorReport, ListsTheFirstFiftyProblemsAndCountsTheRest) {
   std::vector<InputProblem> many;
-  for (int i = 0; i < 100000; ++i) many.push_back({"k" + std::to_string(i), "is not a field"});
+  for (int i = 0; i < 100000; ++i) {
+    std::string key(1, 'k');  // (built in two steps: GCC 12 warns falsely on "k" + ...)
+    key += std::to_string(i);
+    many.push_back({key, "is not a field"});
+  }
   const InputError e("job.json", many);
   EXPECT_EQ(e.problems().size(), 100000u);
   const std::string what = e.what();

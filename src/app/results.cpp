@@ -104,6 +104,19 @@ Json summary_without_pareto(const SearchJob& s, const SearchSummary& summary) {
   return search_summary_json(s.space, s.target, s.match, head, total_mass(s.reference));
 }
 
+// Why the search found no design: the message and the feasible common
+// factors it rests on (feasibility.hpp).
+Json no_solution_json(const NoSolution& none) {
+  const ScaleRange& r = none.range;
+  Json j;
+  j["message"] = none.message;
+  j["feasible_lambda"] = r.found ? Json::array({r.lo, r.hi}) : Json();
+  j["lambda_bounds"] = Json::array({r.bound_lo, r.bound_hi});
+  j["solves"] = r.solves;
+  j["accepted"] = r.accepted;
+  return j;
+}
+
 // results.json without its large arrays (`designs` and `search.pareto`
 // empty), in dump()'s key order.
 Json results_head(const Job& job, const RunReport& report) {
@@ -129,6 +142,7 @@ Json results_head(const Job& job, const RunReport& report) {
   for (std::size_t i = 0; i < kCoefficientCount; ++i) coeffs[std::string(kCoefficientNames[i])] = target[i];
   j["reference_coefficients"] = coeffs;
   j["best"] = headlines_json(job, report);
+  if (report.no_solution) j["no_solution"] = no_solution_json(*report.no_solution);
   j["search"] = summary_without_pareto(s, report.summary);
   j["search"].erase("threads");  // threads_used
   j["designs"] = Json::array();
@@ -203,6 +217,7 @@ void write_results_json(std::ostream& os, const Job& job, const RunReport& repor
 void write_search_json(std::ostream& os, const Job& job, const RunReport& report) {
   const SearchJob& s = job.search;
   Json head = summary_without_pareto(s, report.summary);
+  if (report.no_solution) head["no_solution"] = no_solution_json(*report.no_solution);
   if (s.refine_enabled) {
     head["refine"] = Json::array();
     for (const ObjectiveRefinement& o : report.refinements) {

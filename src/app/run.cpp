@@ -138,6 +138,12 @@ RunReport run_job(const Job& job, const RunOptions& options) {
     return report;
   }
   finished("search");
+  if (report.summary.solutions == 0) {
+    NoSolution none;
+    none.range = feasible_scale_range(s.space, s.target, s.match.level, cancel);
+    none.message = no_solution_explanation(s.match, none.range);
+    report.no_solution = std::move(none);
+  }
 
   for (const auto& b : report.summary.best)
     if (b.found) report.designs.push_back({"best:" + b.objective.name(), "grid", b.design, {}, {}});

@@ -129,6 +129,7 @@ void finish_progress(const std::string& mode) {
 std::vector<std::string> answer_lines(const Job& job, const RunReport& report) {
   std::vector<std::string> out;
   const double healthy = total_mass(job.search.reference);
+  if (report.no_solution) out.push_back(report.no_solution->message);
   for (const Headline& h : report.headlines) {
     std::string line = h.objective.name() + ": ";
     if (h.best == Headline::none) {

@@ -1,5 +1,7 @@
 #include "limbmatch/io/limb_json.hpp"
 
+#include <stdexcept>
+
 #include "limbmatch/model/anthropometry.hpp"
 #include "limbmatch/model/validate.hpp"
 
@@ -125,7 +127,55 @@ Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag) {
 
 namespace {
 
-Limb parse_anthropometry(const Json& j, const std::string& path, Diagnostics& diag) {
+// `"amputation": {"level": 0.35}` (a fraction of the thigh) or
+// `{"length": 0.16}` (metres from the hip), optionally with
+// "confine_free_masses": false.
+std::optional<Amputation> read_amputation(const Json& j, const std::string& path,
+                                          const AnthropometricTable& table,
+                                          const AnthropometrySpec& spec, Diagnostics& diag) {
+  ObjectReader r(j, path, diag);
+  if (!r.is_object()) {
+    diag.add(path, "must be an object {\"level\": fraction} or {\"length\": metres}");
+    return std::nullopt;
+  }
+  const auto level = r.optional_number("level");
+  const auto length = r.optional_number("length");
+  const bool confine = r.boolean("confine_free_masses", true);
+  r.finish();
+  if (level.has_value() == length.has_value()) {
+    diag.add(path, "give exactly one of \"level\" (a fraction of the thigh length) and "
+                   "\"length\" (metres from the hip)");
+    return std::nullopt;
+  }
+  const double thigh = spec.thigh_length;
+  double fraction = 0.0;
+  if (level) {
+    if (!(*level > 0.0 && *level < 1.0)) {
+      diag.add(r.path("level"), "must be a fraction of the thigh length in (0, 1); got " +
+                                    format_number(*level));
+      return std::nullopt;
+    }
+    fraction = *level;
+  } else {
+    if (!(*length > 0.0 && *length < thigh)) {
+      diag.add(r.path("length"), "must be in (0, " + format_number(thigh) +
+                                     ") m, inside the thigh; got " + format_number(*length));
+      return std::nullopt;
+    }
+    fraction = *length / thigh;
+  }
+  try {
+    Amputation a = amputation_at(table, spec, fraction);
+    a.confine_free_masses = confine;
+    return a;
+  } catch (const std::invalid_argument& e) {
+    diag.add(path, e.what());
+    return std::nullopt;
+  }
+}
+
+Limb parse_anthropometry(const Json& j, const std::string& path, Diagnostics& diag,
+                         std::optional<Amputation>* amputation) {
   ObjectReader r(j, path, diag);
   std::vector<std::string> names;
   for (const auto& t : anthropometric_tables()) names.push_back(t.name);
@@ -156,20 +206,27 @@ Limb parse_anthropometry(const Json& j, const std::string& path, Diagnostics& di
   };
   spec.thigh_length = length(thigh, table.thigh_per_height, table.mean_thigh_length, "thigh_length");
   spec.shank_length = length(shank, table.shank_per_height, table.mean_shank_length, "shank_length");
+  const Json* cut = r.member("amputation", false);
   r.finish();
+  const std::size_t before = diag.problems().size();
   diag.add_all(path, validate(spec));
+  if (cut && diag.problems().size() == before) {
+    std::optional<Amputation> a = read_amputation(*cut, r.path("amputation"), table, spec, diag);
+    if (amputation) *amputation = std::move(a);
+  }
   return anthropometric_limb(table, spec);
 }
 
 }  // namespace
 
-Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag) {
+Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag,
+                     std::optional<Amputation>* amputation) {
   if (j.is_object() && j.contains("anthropometry")) {
     ObjectReader r(j, path, diag);
     r.string("description", "");
     Limb limb;
     if (const Json* a = r.member("anthropometry", true))
-      limb = parse_anthropometry(*a, r.path("anthropometry"), diag);
+      limb = parse_anthropometry(*a, r.path("anthropometry"), diag, amputation);
     r.finish();
     return limb;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdio>
 
 #include "limbmatch/io/limb_json.hpp"
 #include "limbmatch/search/validate.hpp"
@@ -209,6 +210,43 @@ void read_refine(const Json* j, const std::string& path, SearchJob& job, Diagnos
   r.finish();
 }
 
+// The residual limb of an amputation as a fixed part of the design's thigh
+// (role residual_limb), and the thigh's free masses kept below it: a range
+// that starts inside it starts at its end instead (with a note); one that
+// lies wholly inside it is an error.
+void add_residual_limb(SearchJob& job, const Amputation& a, const std::string& path,
+                       Diagnostics& diag) {
+  DesignLink& thigh = job.space.thigh;
+  thigh.segment_roles.resize(thigh.fixed.segments.size(), PartRole::prosthesis);
+  thigh.fixed.segments.push_back(a.residual_limb);
+  thigh.segment_roles.push_back(PartRole::residual_limb);
+  char figures[160];
+  std::snprintf(figures, sizeof figures,
+                "%.4g kg with its centre at %.4g m and inertia %.4g kg m^2 about it",
+                a.residual_limb.mass, a.residual_limb.com, a.residual_limb.inertia_com);
+  job.notes.push_back("reference.anthropometry.amputation: the design's thigh keeps the residual "
+                      "limb, " + std::string(figures) + " (design.thigh.fixed): " + a.model);
+  if (!a.confine_free_masses) return;
+  for (std::size_t i = 0; i < thigh.free.size(); ++i) {
+    FreeMass& fm = thigh.free[i];
+    // An offset after the first mass is measured from a mass already below.
+    if (fm.anchor == PositionAnchor::previous && i > 0) continue;
+    const std::string at = index_path(path + ".free", i) +
+                           (fm.anchor == PositionAnchor::previous ? ".offset" : ".position");
+    if (fm.position.lo >= a.length) continue;
+    if (fm.position.hi < a.length) {
+      diag.add(at, "lies within the residual limb (the hip to " + format_number(a.length) +
+                       " m), where no prosthesis mass can be; start it at " +
+                       format_number(a.length) + " m or set amputation.confine_free_masses "
+                       "to false");
+      continue;
+    }
+    job.notes.push_back(at + ": starts at the residual limb's end, " + format_number(a.length) +
+                        " m, instead of " + format_number(fm.position.lo) + " m");
+    fm.position.lo = a.length;
+  }
+}
+
 }  // namespace
 
 SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
@@ -222,14 +260,18 @@ SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
   r.require("limbmatch", version == 1, "unsupported format version " + std::to_string(version));
   job.description = r.string("description", "");
   const std::size_t before = diag.problems().size();
-  if (const Json* ref = r.member("reference", true)) job.reference = parse_reference(*ref, "reference", diag);
+  std::optional<Amputation> amputation;
+  if (const Json* ref = r.member("reference", true))
+    job.reference = parse_reference(*ref, "reference", diag, &amputation);
   const bool reference_ok = diag.problems().size() == before;
   if (reference_ok) job.target = coefficients(job.reference);
   job.match = read_match(r.member("match", false), "match", diag);
   if (const Json* design = r.member("design", true)) {
     ObjectReader d(*design, "design", diag);
-    if (const Json* t = d.member("thigh", true))
+    if (const Json* t = d.member("thigh", true)) {
       job.space.thigh = read_design_link(*t, "design.thigh", job.reference.thigh, "m1", diag);
+      if (amputation) add_residual_limb(job, *amputation, "design.thigh", diag);
+    }
     if (const Json* s = d.member("shank", true))
       job.space.shank = read_design_link(*s, "design.shank", job.reference.shank, "m2", diag);
     d.finish();
@@ -242,8 +284,17 @@ SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
   r.finish();
   diag.add_all("", validate_search(job.space, job.match, job.options, job.objectives));
   diag.add_all("refine", validate(job.refine));
-  if (!diag.empty() || !reference_ok) return job;
-  diag.add_all("", validate_reachable(job.reference, job.space, job.match));
+  // Reachability rests on the reference, the design space and the match
+  // alone: it is checked whenever those three are sound, so a job's problems
+  // elsewhere do not hide it until they are fixed.
+  const auto sound = [&](std::string_view section) {
+    return std::none_of(diag.problems().begin(), diag.problems().end(), [&](const InputProblem& p) {
+      return p.path == section || p.path.starts_with(std::string(section) + ".") ||
+             p.path.starts_with(std::string(section) + "[");
+    });
+  };
+  if (reference_ok && sound("reference") && sound("design") && sound("match"))
+    diag.add_all("", validate_reachable(job.reference, job.space, job.match));
   return job;
 }
 

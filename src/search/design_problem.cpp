@@ -153,6 +153,7 @@ DesignProblem make_design_problem(const DesignSpace& space, const Coefficients& 
 }
 
 double problem_objective(const DesignProblem& p, const double* x) {
+  if (p.lambda_objective != 0.0) return p.lambda_objective * x[p.variable_count - 1];
   switch (p.objective.kind) {
     case ObjectiveKind::min_mass:
     case ObjectiveKind::max_mass: {
@@ -178,6 +179,10 @@ double problem_objective(const DesignProblem& p, const double* x) {
 
 void problem_objective_gradient(const DesignProblem& p, const double* x, double* grad) {
   std::fill(grad, grad + p.variable_count, 0.0);
+  if (p.lambda_objective != 0.0) {
+    grad[p.variable_count - 1] = p.lambda_objective;
+    return;
+  }
   switch (p.objective.kind) {
     case ObjectiveKind::min_mass:
     case ObjectiveKind::max_mass: {
@@ -263,7 +268,7 @@ void problem_lagrangian_hessian(const DesignProblem& p, const double* x, double 
     if (i != j) hess[j * n + i] += v;
   };
   // Objective: only the mass ratios and the distance are curved.
-  if (sigma != 0.0) {
+  if (sigma != 0.0 && p.lambda_objective == 0.0) {  // +-lambda is linear
     switch (p.objective.kind) {
       case ObjectiveKind::min_mass:
       case ObjectiveKind::max_mass: break;

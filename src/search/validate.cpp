@@ -44,10 +44,17 @@ void validate_link(const DesignLink& link, std::vector<InputProblem>& out) {
     const FreeMass& fm = link.free[i];
     add_problem(out, check_range(fm.mass), "free", i, "mass");
     std::string why = check_range(fm.position);
-    if (why.empty() && std::isfinite(link.length) && link.length > 0.0 &&
-        fm.position.lo > link.length)
-      why = "starts beyond the link (length " + format_number(link.length) +
-            " m): no mass can be on it";
+    if (why.empty() && std::isfinite(link.length) && link.length > 0.0) {
+      // An error, not clipped: part of the range names positions no mass
+      // can take, which is a mistake in the job more often than an intent.
+      if (fm.position.lo > link.length)
+        why = "starts beyond the link (length " + format_number(link.length) +
+              " m): no mass can be on it";
+      else if (fm.position.hi > link.length)
+        why = "reaches past the end of the link: " + range_text(fm.position) +
+              " on a link of length " + format_number(link.length) + " m; end it at " +
+              format_number(link.length) + " or less";
+    }
     add_problem(out, std::move(why), "free", i, position_key(fm));
   }
 }

@@ -21,6 +21,7 @@
 #include "limbmatch/core/cancellation.hpp"
 #include "limbmatch/core/threads.hpp"
 #include "limbmatch/io/job.hpp"
+#include "limbmatch/search/feasibility.hpp"
 #include "limbmatch/search/multistart.hpp"
 #include "limbmatch/search/refine.hpp"
 #include "limbmatch/search/search.hpp"
@@ -47,6 +48,13 @@ struct Headline {
   std::size_t grid = none;  // the grid's best ("best:<objective>")
   double value = 0.0;       // objective_value of the answer (smaller is better)
   double grid_value = 0.0;
+};
+
+// Why the search found no design (feasibility.hpp), computed over the
+// continuous space once the grid came up empty.
+struct NoSolution {
+  ScaleRange range;
+  std::string message;  // no_solution_explanation
 };
 
 struct PhaseTime {
@@ -99,6 +107,7 @@ struct RunReport {
   std::vector<ObjectiveRefinement> refinements;
   std::vector<ReportedDesign> designs;
   std::vector<Headline> headlines;        // one per objective, in the job's order
+  std::optional<NoSolution> no_solution;  // the search found no design
   std::vector<SimResult> reference_runs;  // one per verify scenario
   std::vector<PhaseTime> phases;
   bool cancelled = false;                 // stopped by the cancellation token

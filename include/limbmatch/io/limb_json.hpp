@@ -8,10 +8,12 @@
 //     "shank": { ... } }
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "limbmatch/io/json_input.hpp"
+#include "limbmatch/model/anthropometry.hpp"
 #include "limbmatch/model/limb.hpp"
 
 namespace limbmatch {
@@ -30,9 +32,13 @@ Link read_link(const Json& j, const std::string& path, Diagnostics& diag,
                std::vector<PartRole>* mass_roles = nullptr,
                std::vector<PartRole>* segment_roles = nullptr);
 
-// A design job's `reference`: a limb object as above (anthropometric presets
-// are read here too, see anthropometry.hpp).
-Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag);
+// A design job's `reference`: a limb object as above, or an anthropometric
+// preset (anthropometry.hpp). A preset may name an amputation level
+// ({"anthropometry": {..., "amputation": {"level": 0.35}}}); it is checked
+// and, when `amputation` is given, returned there (the design job adds the
+// residual limb to its thigh). The reference itself is the healthy leg.
+Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag,
+                     std::optional<Amputation>* amputation = nullptr);
 
 // Reads a whole limb document, or the `reference` limb of a design job
 // document. Throws InputError naming `source` and every problem found.

@@ -57,4 +57,45 @@ struct AnthropometrySpec {
 // The healthy leg of the spec: thigh and shank as rigid segments (and the foot).
 Limb anthropometric_limb(const AnthropometricTable& table, const AnthropometrySpec& spec);
 
+// A segment's mass per unit length along it, as the lowest-degree profile
+// that reproduces all three of its table numbers: with xi = s / L from the
+// proximal end, mass per length = (m / L) (c0 + c1 xi + c2 xi^2), the
+// coefficients solving the moment equations
+//   integral_0^1 p = 1,  integral_0^1 xi p = com,  integral_0^1 xi^2 p = com^2 + gyration^2
+// (the 3x3 Hilbert system, solved in closed form). The tables give no
+// profile; this one is an assumption, stated where it is used.
+struct DensityProfile {
+  double c0 = 1.0, c1 = 0.0, c2 = 0.0;
+  double at(double xi) const { return c0 + xi * (c1 + xi * c2); }
+  // Whether the profile is >= 0 on [0, 1] (a physical mass distribution).
+  bool non_negative() const;
+};
+DensityProfile density_profile(const SegmentFractions& f);
+
+// The part of a segment of mass `mass` and length `length` between the
+// fractions [from, to] of its length under `profile`: its mass, centre of
+// mass (from the segment's proximal end) and inertia about that centre.
+Segment segment_part(const DensityProfile& profile, double mass, double length, double from,
+                     double to);
+
+// A transfemoral amputation: the residual thigh from the hip down to
+// `level` x the thigh length, as a rigid segment cut from the table's thigh
+// by its density profile (residual_thigh). The design keeps it as a fixed
+// part with the role residual_limb.
+struct Amputation {
+  double level = 0.0;  // residual thigh length / thigh length, in (0, 1)
+  double length = 0.0; // the residual thigh's length [m]
+  Segment residual_limb;
+  std::string model;   // how the residual limb was computed, with the table's source
+  // Whether the design's thigh free masses are kept below the residual
+  // limb (their ranges start at `length` at the earliest).
+  bool confine_free_masses = true;
+};
+
+// The amputation of the spec's thigh at `level` (0 < level < 1). Throws
+// std::invalid_argument when the table's thigh profile is negative somewhere
+// (no physical distribution of that profile's form reproduces the table).
+Amputation amputation_at(const AnthropometricTable& table, const AnthropometrySpec& spec,
+                         double level);
+
 }  // namespace limbmatch

@@ -59,6 +59,9 @@ struct DesignProblem {
   std::vector<CoefficientEquality> equalities;
   std::vector<LinkInequality> inequalities;
   Objective objective;
+  // +1 or -1: the objective is +-lambda instead (a `similar` problem's extreme
+  // common factors, feasibility.hpp); 0: `objective`.
+  double lambda_objective = 0.0;
   std::vector<double> objective_widths;  // closest: each design variable's range width (> 0)
   double fixed_mass[2] = {0.0, 0.0};     // fixed parts' mass per link [kg]
 
