@@ -78,6 +78,43 @@ TEST(Count, StreamedCountEqualsCountOverKeptRows) {
   }
 }
 
+// The grid method without kept rows builds its thigh rows a chunk of slabs
+// at a time: the chunks hold every kept row exactly once, in order, and the
+// count and the search over them equal those over the kept rows.
+TEST(Count, GridThighRowsInChunksEqualTheKeptRows) {
+  SearchJob job = load_search_job("problems/sys_h_kinematic_grid.json");
+  const EnumerationPlan kept = plan_enumeration(job.space, job.target, job.match, job.options);
+  const EnumerationPlan lean =
+      plan_enumeration(job.space, job.target, job.match, job.options, false);
+  EXPECT_TRUE(kept.rows_kept);
+  EXPECT_FALSE(lean.rows_kept);
+  EXPECT_TRUE(lean.thigh.empty());
+  EXPECT_EQ(lean.shank.size(), kept.shank.size());
+  ASSERT_GT(kept.thigh.size(), 100u);
+  for (std::size_t chunk_rows : {std::size_t{8}, std::size_t{64}, kThighChunkRows}) {
+    std::vector<std::uint64_t> indices;
+    std::size_t chunks = 0;
+    double last_fraction = 0.0;
+    EXPECT_TRUE(for_each_thigh_chunk(lean, [&](const std::vector<ThighRow>& rows, double f) {
+      ++chunks;
+      EXPECT_GT(f, last_fraction);
+      last_fraction = f;
+      for (const ThighRow& r : rows) indices.push_back(r.link.index);
+    }, nullptr, chunk_rows));
+    EXPECT_DOUBLE_EQ(last_fraction, 1.0);
+    ASSERT_EQ(indices.size(), kept.thigh.size()) << chunk_rows;
+    for (std::size_t i = 0; i < indices.size(); ++i)
+      ASSERT_EQ(indices[i], kept.thigh[i].link.index) << chunk_rows << " row " << i;
+    if (chunk_rows == 8) {
+      EXPECT_GT(chunks, 10u);
+    }
+  }
+  const CountResult a = count_solutions(lean), b = count_solutions(kept);
+  EXPECT_EQ(a.solutions, b.solutions);
+  EXPECT_EQ(a.solutions, 3721u);
+  EXPECT_EQ(a.thigh_rows, kept.thigh.size());
+}
+
 TEST(Count, EqualsSearchForEveryLevelAndMethod) {
   SearchJob kin = load_search_job("problems/sys_h_kinematic.json");
   kin.options.position_step = 0.01;

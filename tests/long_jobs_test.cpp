@@ -227,13 +227,17 @@ TEST(Progress, JsonLinesParse) {
       EXPECT_GE(j["elapsed"].get<double>(), 0.0) << line;
       EXPECT_TRUE(j["eta"].is_null() || j["eta"].get<double>() >= 0.0) << line;
       const std::string phase = j["phase"].get<std::string>();
-      if (last.count(phase)) EXPECT_LE(last[phase], f) << line;
+      if (last.count(phase)) {
+        EXPECT_LE(last[phase], f) << line;
+      }
       last[phase] = f;
     }
     EXPECT_GE(n, 2u) << command;
     EXPECT_TRUE(last.count("search")) << command;
     for (const auto& [phase, f] : last) EXPECT_EQ(f, 1.0) << command << " " << phase;
-    if (std::string(command) == "run") EXPECT_TRUE(last.count("write"));
+    if (std::string(command) == "run") {
+      EXPECT_TRUE(last.count("write"));
+    }
     std::filesystem::remove_all(dir);
   }
 }

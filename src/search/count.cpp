@@ -48,13 +48,18 @@ CountResult count_solutions(const EnumerationPlan& plan, const Cancellation* can
     out.by_intervals = true;
   } else {
     const auto none = [](const SolutionView&) {};
-    out.solutions = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, plan.shank.size()), std::uint64_t{0},
-        [&](const tbb::blocked_range<std::size_t>& r, std::uint64_t n) {
-          return n + visit_solutions(plan, r.begin(), r.end(), none, cancel);
-        },
-        [](std::uint64_t a, std::uint64_t b) { return a + b; });
-    out.cancelled = out.cancelled || cancelled(cancel);
+    const bool streamed = !plan.rows_kept && plan.options.method == SearchMethod::grid;
+    if (streamed) out.thigh_rows = 0;
+    const bool complete = for_each_thigh_chunk(plan, [&](const std::vector<ThighRow>& rows, double) {
+      if (streamed) out.thigh_rows += rows.size();
+      out.solutions += tbb::parallel_reduce(
+          tbb::blocked_range<std::size_t>(0, plan.shank.size()), std::uint64_t{0},
+          [&](const tbb::blocked_range<std::size_t>& r, std::uint64_t n) {
+            return n + visit_solutions(plan, rows, r.begin(), r.end(), none, cancel);
+          },
+          [](std::uint64_t a, std::uint64_t b) { return a + b; });
+    }, cancel);
+    out.cancelled = out.cancelled || !complete || cancelled(cancel);
   }
   return out;
 }
@@ -65,7 +70,10 @@ CountResult count_solutions(const DesignSpace& space, const Coefficients& target
   throw_if_any("count_solutions", validate_search(space, match, options));
   // The exact-interval rules need no rows: the plan counts them as it builds
   // them. The pair rules visit the rows.
-  const bool lean = options.method == SearchMethod::eliminate && match.level != MatchLevel::similar;
+  // The grid method keeps its shank candidates and builds the thigh rows a
+  // chunk at a time.
+  const bool lean = options.method == SearchMethod::grid ||
+                    match.level != MatchLevel::similar;
   tbb::task_arena arena(resolve_threads(options.threads).used);
   return arena.execute([&] {
     const EnumerationPlan plan =

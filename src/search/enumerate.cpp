@@ -111,22 +111,55 @@ EnumerationPlan plan_enumeration(const DesignSpace& space, const Coefficients& t
                                                      : PairRule::m2_interval;
   }
   if (options.method == SearchMethod::grid)
-    plan_grid(plan, ta, sa, poller);
+    plan_grid(plan, ta, sa, keep_rows, poller);
   else if (options.solve == SolveFor::positions)
     plan_positions(plan, tv, ta, sv, sa, poller);
   else
     plan_eliminate(plan, tv, ta, sv, sa, keep_rows, poller);
   plan.cancelled = poller.cut;
-  plan.rows_kept = keep_rows || options.method == SearchMethod::grid ||
-                   options.solve == SolveFor::positions;
+  plan.rows_kept = keep_rows || options.solve == SolveFor::positions;
   if (plan.rows_kept) {
     plan.shank_rows = plan.shank.size();
     plan.thigh_rows = plan.thigh.size();
+  } else if (options.method == SearchMethod::grid) {
+    plan.shank_rows = plan.shank.size();  // the thigh rows are counted as they are visited
   }
   return plan;
 }
 
+bool for_each_thigh_chunk(const EnumerationPlan& plan,
+                          const std::function<void(const std::vector<ThighRow>&, double)>& chunk,
+                          const Cancellation* cancel, std::size_t chunk_rows) {
+  if (plan.rows_kept || plan.options.method != SearchMethod::grid) {
+    chunk(plan.thigh, 1.0);
+    return !cancelled(cancel);
+  }
+  // Whole slabs per chunk, as many as keep it near chunk_rows: the
+  // count adapts to the rows the last chunk had (slabs differ widely, most
+  // pruned away), so memory follows the chunk, not the grid.
+  const std::size_t slabs = plan.grid_thigh_slabs;
+  std::size_t per_chunk = 1;
+  for (std::size_t first = 0; first < slabs;) {
+    const std::size_t last = first + std::min(per_chunk, slabs - first);
+    bool stopped = false;
+    const std::vector<ThighRow> rows = grid_thigh_rows(plan, first, last, cancel, &stopped);
+    if (stopped || cancelled(cancel)) return false;
+    chunk(rows, static_cast<double>(last) / static_cast<double>(slabs));
+    if (rows.size() < chunk_rows / 4 && per_chunk < slabs) per_chunk *= 2;
+    else if (rows.size() > chunk_rows && per_chunk > 1) per_chunk /= 2;
+    first = last;
+  }
+  return !cancelled(cancel);
+}
+
 std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, std::size_t end,
+                              const std::function<void(const SolutionView&)>& visit,
+                              const Cancellation* cancel) {
+  return visit_solutions(plan, plan.thigh, begin, end, visit, cancel);
+}
+
+std::uint64_t visit_solutions(const EnumerationPlan& plan, const std::vector<ThighRow>& thigh,
+                              std::size_t begin, std::size_t end,
                               const std::function<void(const SolutionView&)>& visit,
                               const Cancellation* cancel) {
   const DesignSpace& sp = plan.space;
@@ -146,7 +179,7 @@ std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, st
       x0[2 * n1 + v] = s.x0[v];
       x1[2 * n1 + v] = s.x1[v];
     }
-    for (const ThighRow& t : plan.thigh) {
+    for (const ThighRow& t : thigh) {
       // A shank candidate meets every thigh row: poll within the row loop too.
       if ((++rows & 0xfff) == 0 && cancelled(cancel)) return found;
       if (plan.rule == PairRule::positions) {

@@ -92,13 +92,21 @@ struct EnumerationPlan {
   std::uint64_t m2_pairs = 0;        // without rows, kinematic: the (thigh row, shank
                                      // candidate) pairs whose M2 lies in the row's interval
   bool cancelled = false;            // planning stopped early by the token: rows are missing
+  // Grid method without kept rows: the thigh rows are built later, a range
+  // of slabs at a time (grid_thigh_rows); a slab is one value of the thigh's
+  // first free mass (its mass and position variable).
+  std::vector<GridAxis> grid_thigh_axes;
+  std::size_t grid_thigh_slabs = 0;  // 0 when no shank candidate survived
+  Range grid_shank_mass{0.0, 0.0};   // the shank candidates' masses M2 [kg]
 };
 
 // Builds the plan. Throws InputError ("plan_enumeration") for arguments that
 // break validate_search (search/validate.hpp). Without `keep_rows`
 // (eliminate, kinematic or full level) nothing per row is kept: the rows are
 // counted as they are built (shank_rows, thigh_rows, m2_pairs), which keeps
-// memory to the shank candidates' masses however fine the grid.
+// memory to the shank candidates' masses however fine the grid. For the grid
+// method without `keep_rows` the shank candidates are kept and the thigh rows
+// are left to for_each_thigh_chunk.
 // `progress` gets the fraction of the planning done, from any thread
 // (serialised). Once `cancel` is requested the planning stops within a few
 // microseconds of work per worker and returns a partial plan marked
@@ -134,6 +142,30 @@ struct SolutionView {
 std::uint64_t visit_solutions(const EnumerationPlan& plan, std::size_t begin, std::size_t end,
                               const std::function<void(const SolutionView&)>& visit,
                               const Cancellation* cancel = nullptr);
+// The same against `rows` (a chunk of the plan's thigh rows) instead of plan.thigh.
+std::uint64_t visit_solutions(const EnumerationPlan& plan, const std::vector<ThighRow>& rows,
+                              std::size_t begin, std::size_t end,
+                              const std::function<void(const SolutionView&)>& visit,
+                              const Cancellation* cancel = nullptr);
+
+// The thigh rows of a grid plan built without kept rows, for its slabs
+// [first, last), in increasing index; `stopped` (may be null) says whether
+// `cancel` cut them short.
+std::vector<ThighRow> grid_thigh_rows(const EnumerationPlan& plan, std::size_t first,
+                                      std::size_t last, const Cancellation* cancel = nullptr,
+                                      bool* stopped = nullptr);
+
+// Calls chunk(rows, fraction) for the plan's thigh rows: once with
+// plan.thigh when the plan keeps them, else (a grid plan without kept rows)
+// for successive chunks built by grid_thigh_rows, each of about
+// `chunk_rows` rows (whole slabs), `fraction` the share of the thigh's
+// slabs done after it. Every row is passed exactly once, in increasing index.
+// Returns false when cancelled part way.
+inline constexpr std::size_t kThighChunkRows = std::size_t{1} << 16;
+bool for_each_thigh_chunk(const EnumerationPlan& plan,
+                          const std::function<void(const std::vector<ThighRow>&, double)>& chunk,
+                          const Cancellation* cancel = nullptr,
+                          std::size_t chunk_rows = kThighChunkRows);
 
 // Counting a plan (count.hpp explains how).
 // #{i : lo[i] <= x <= hi[i]} for every x, given the intervals (lo[i] <= hi[i]).

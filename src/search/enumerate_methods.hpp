@@ -12,8 +12,10 @@
 
 namespace limbmatch::detail {
 
+// Without `keep_thigh_rows` the plan keeps the shank candidates and what
+// grid_thigh_rows needs to build the thigh rows later, a chunk at a time.
 void plan_grid(EnumerationPlan& plan, const std::vector<GridAxis>& thigh_axes,
-               const std::vector<GridAxis>& shank_axes, Poller& poller);
+               const std::vector<GridAxis>& shank_axes, bool keep_thigh_rows, Poller& poller);
 
 void plan_eliminate(EnumerationPlan& plan, const std::vector<std::size_t>& thigh_vars,
                     const std::vector<GridAxis>& thigh_axes,

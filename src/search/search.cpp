@@ -327,8 +327,11 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
     const ProgressCallback plan_progress = [&](double f) {
       if (progress && *progress) (*progress)(plan_share * f);
     };
+    // The grid method's thigh rows are built a chunk at a time below, so
+    // that memory follows what is kept, not the grid.
+    const bool keep_rows = options.method != SearchMethod::grid;
     const EnumerationPlan plan =
-        plan_enumeration(space, target, match, options, true, &plan_progress, cancel);
+        plan_enumeration(space, target, match, options, keep_rows, &plan_progress, cancel);
     out.degenerate = plan.degenerate;
     if (plan.cancelled) {
       out.cancelled = true;
@@ -338,33 +341,37 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
     Keeper init;
     init.best.resize(objectives.size());
     for (std::size_t i = 0; i < objectives.size(); ++i) init.best[i].objective = objectives[i];
-    std::size_t done = 0;  // shank candidates visited, under progress_mutex
     std::mutex progress_mutex;
     const std::size_t total = plan.shank.size();
     // One Keeper per thread, kept across its chunks (a fresh one per chunk
     // would rebuild the Pareto set each time); the merge does not depend on
-    // which thread kept what.
+    // which thread kept what, nor on how the thigh rows were chunked.
     tbb::enumerable_thread_specific<Keeper> keepers(init);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, total, 16),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        Keeper& k = keepers.local();
-                        DesignVector x(space.variable_count());
-                        if (cancelled(cancel)) return;
-                        visit_solutions(plan, r.begin(), r.end(),
-                                        [&](const SolutionView& v) { keep(ctx, v, k, x); },
-                                        cancel);
-                        // Every shank candidate meets every thigh row: the
-                        // pairs visited are proportional to the candidates.
-                        std::lock_guard<std::mutex> lock(progress_mutex);
-                        done += r.size();
-                        if (progress && *progress)
-                          (*progress)(plan_share + (1.0 - plan_share) *
-                                                       static_cast<double>(done) /
-                                                       static_cast<double>(total));
-                      });
+    double before = 0.0;  // the share of the thigh rows visited before this chunk
+    const bool complete = for_each_thigh_chunk(plan, [&](const std::vector<ThighRow>& rows,
+                                                         double after) {
+      std::size_t done = 0;  // shank candidates visited in this chunk, under progress_mutex
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, total, 16),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          Keeper& k = keepers.local();
+                          DesignVector x(space.variable_count());
+                          if (cancelled(cancel)) return;
+                          visit_solutions(plan, rows, r.begin(), r.end(),
+                                          [&](const SolutionView& v) { keep(ctx, v, k, x); },
+                                          cancel);
+                          // Every shank candidate meets every thigh row: the
+                          // pairs visited are proportional to the candidates.
+                          std::lock_guard<std::mutex> lock(progress_mutex);
+                          done += r.size();
+                          const double f = before + (after - before) * static_cast<double>(done) /
+                                                        static_cast<double>(total);
+                          if (progress && *progress) (*progress)(plan_share + (1.0 - plan_share) * f);
+                        });
+      before = after;
+    }, cancel);
     // Checked after the loop: a request that came after the last pair still
     // marks the summary (conservatively) as partial.
-    out.cancelled = cancelled(cancel);
+    out.cancelled = !complete || cancelled(cancel);
     Keeper all = init;
     for (const Keeper& k : keepers) all.merge(k, options.sample);
     out.solutions = all.solutions;
