@@ -81,6 +81,7 @@ TEST(RunJob, ConvergedSolvesAreDesignsTheOthersListed) {
   Job job = sys_h_job();
   job.search.refine.solvers = {Solver::nlopt_slsqp, Solver::nlopt_cobyla, Solver::ipopt};
   job.search.refine.starts = 2;
+  job.search.refine.certify = RefineCertify::every_start;
   job.search.refine.max_evaluations_derivative_free = 50;  // COBYLA cannot converge in 50
   job.verify.enabled = false;
   const RunReport r = run_job(job, {});
@@ -108,6 +109,47 @@ TEST(RunJob, ConvergedSolvesAreDesignsTheOthersListed) {
   }
 }
 
+// certify = best: the first solver from every start, each other solver once
+// from its best optimum, and the same answers as every solver from every start.
+TEST(RunJob, SecondSolverCertifiesTheFirstSolversBestOptimum) {
+  if (!solver_available(Solver::ipopt)) GTEST_SKIP() << "no Ipopt module";
+  Job job = sys_h_job();
+  job.search.refine.solvers = {Solver::nlopt_slsqp, Solver::ipopt};
+  job.search.refine.starts = 4;
+  job.verify.enabled = false;
+  const RunReport best = run_job(job, {});
+  job.search.refine.certify = RefineCertify::every_start;
+  const RunReport every = run_job(job, {});
+  ASSERT_EQ(best.refinements.size(), job.search.objectives.size());
+  for (std::size_t o = 0; o < best.refinements.size(); ++o) {
+    const ObjectiveRefinement& r = best.refinements[o];
+    const std::string name = r.objective.name();
+    ASSERT_EQ(r.solves.size(), 4u + 1u) << name;
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(r.solves[i].report.solver, Solver::nlopt_slsqp);
+    ASSERT_NE(r.certified, ObjectiveRefinement::none) << name;
+    const RefineSolve& optimum = r.solves[r.certified];
+    const RefineSolve& cert = r.solves[4];
+    EXPECT_EQ(cert.report.solver, Solver::ipopt);
+    EXPECT_EQ(cert.start, optimum.start);
+    EXPECT_EQ(cert.report.start, optimum.report.x);
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (r.solves[i].report.status == RefineStatus::converged) {
+        EXPECT_GE(r.solves[i].report.objective, optimum.report.objective) << name;
+      }
+    }
+    EXPECT_EQ(r.certificates_converged, 1u) << name;
+    EXPECT_LT(r.certificate_difference, 1e-8) << name;
+    EXPECT_EQ(every.refinements[o].solves.size(), 4u * 2u) << name;
+    // The answer is the same either way.
+    ASSERT_NE(best.headlines[o].best, Headline::none);
+    EXPECT_NEAR(best.headlines[o].value, every.headlines[o].value,
+                1e-9 * std::max(1.0, std::abs(every.headlines[o].value)))
+        << name;
+  }
+  const Json j = results_json(job, best);
+  EXPECT_EQ(j["best"][0]["certificate"]["by"].size(), 1u);
+}
+
 // A grid with no solution: each objective is refined from the centre of the
 // design space (no grid index), and what converges is reported.
 TEST(RunJob, RefinesFromTheCentreWhenTheGridFindsNothing) {
@@ -122,10 +164,17 @@ TEST(RunJob, RefinesFromTheCentreWhenTheGridFindsNothing) {
   for (const ObjectiveRefinement& o : r.refinements) {
     EXPECT_FALSE(o.grid_found);
     ASSERT_EQ(o.solves.size(), job.search.refine.solvers.size());  // one start: the centre
+    EXPECT_EQ(o.solves[0].report.start, design_space_centre(job.search.space));
     for (const RefineSolve& s : o.solves) {
       EXPECT_FALSE(s.grid_index.has_value());
-      EXPECT_EQ(s.report.start, design_space_centre(job.search.space));
       any_converged |= s.report.status == RefineStatus::converged;
+    }
+    // The second solver certifies the first's optimum, or (none) tries the centre too.
+    const DesignVector& second = o.solves[1].report.start;
+    if (o.certified == ObjectiveRefinement::none) {
+      EXPECT_EQ(second, design_space_centre(job.search.space));
+    } else {
+      EXPECT_EQ(second, o.solves[0].report.x);
     }
   }
   EXPECT_TRUE(any_converged);
@@ -181,7 +230,8 @@ TEST(RunJob, SearchDocumentIsTheSummaryAndTheSolves) {
   EXPECT_EQ(without_refine, expected);
   ASSERT_EQ(j["refine"].size(), job.search.objectives.size());
   for (const auto& o : j["refine"]) {
-    EXPECT_EQ(o["solves"].size(), 2u * job.search.refine.solvers.size());
+    // Two starts for the first solver, then one certificate per other solver.
+    EXPECT_EQ(o["solves"].size(), 2u + (job.search.refine.solvers.size() - 1)) << o.dump();
     for (const auto& s : o["solves"]) EXPECT_TRUE(s["start_index"].is_number());
   }
 }

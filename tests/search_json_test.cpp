@@ -288,10 +288,11 @@ TEST(SearchCli, BadJobAndTooLargeGridExitTwo) {
 namespace limbmatch {
 namespace {
 
-// With refinement enabled, every objective gets a solve per start and solver,
-// each at least as good as the grid's best (the start is feasible) and
-// satisfying the equalities to the refinement's acceptance tolerance.
-// Without the Ipopt module, SLSQP alone.
+// With refinement enabled, every objective gets a solve per start of the
+// first solver and (certify = best) one Ipopt certificate, each at least as
+// good as the grid's best (the start is feasible) and satisfying the
+// equalities to the refinement's acceptance tolerance. Without the Ipopt
+// module, SLSQP alone.
 TEST(SearchCli, RefinesFromTheBestGridDesigns) {
   const bool ipopt = solver_available(Solver::ipopt);
   Json doc = base_job();
@@ -303,7 +304,7 @@ TEST(SearchCli, RefinesFromTheBestGridDesigns) {
   const Json j = Json::parse(r.out);
   ASSERT_EQ(j["refine"].size(), 2u);
   for (const auto& o : j["refine"]) {
-    ASSERT_EQ(o["solves"].size(), ipopt ? 4u : 2u);
+    ASSERT_EQ(o["solves"].size(), ipopt ? 3u : 2u);
     const double grid = o["grid_best"].get<double>();
     for (const auto& s : o["solves"]) {
       EXPECT_EQ(s["status"], "converged") << s.dump();

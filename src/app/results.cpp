@@ -79,6 +79,20 @@ Json headlines_json(const Job& job, const RunReport& report) {
     if (h.grid != Headline::none)
       j["grid"] = {{"label", report.designs[h.grid].label}, {"value", h.grid_value},
                    {"total_mass", report.designs[h.grid].design.total_mass}};
+    // The second solvers' check of the first solver's best optimum.
+    for (const ObjectiveRefinement& o : report.refinements) {
+      if (o.objective.name() != h.objective.name() || o.certified == ObjectiveRefinement::none)
+        continue;
+      Json c;
+      c["optimum"] = refinement_label(o.objective, o.solves[o.certified]);
+      c["by"] = Json::array();
+      const Solver first = o.solves[o.certified].report.solver;
+      for (const RefineSolve& solve : o.solves)
+        if (solve.report.solver != first) c["by"].push_back(refinement_label(o.objective, solve));
+      c["converged"] = o.certificates_converged;
+      c["difference"] = o.certificate_difference;
+      j["certificate"] = std::move(c);
+    }
     out.push_back(std::move(j));
   }
   return out;

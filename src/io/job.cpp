@@ -115,7 +115,10 @@ Json resolved_job_json(const Job& job) {
   }
   Json solvers = Json::array();
   for (Solver solver : s.refine.solvers) solvers.push_back(to_string(solver));
-  j["refine"] = {{"enabled", s.refine_enabled}, {"solvers", solvers}, {"starts", s.refine.starts}};
+  j["refine"] = {{"enabled", s.refine_enabled},
+                 {"solvers", solvers},
+                 {"starts", s.refine.starts},
+                 {"certify", to_string(s.refine.certify)}};
   const VerifyOptions& v = job.verify;
   Json scenarios = Json::array();
   for (const Scenario& sc : v.scenarios) scenarios.push_back(scenario_to_json(sc));

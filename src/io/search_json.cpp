@@ -207,6 +207,9 @@ void read_refine(const Json* j, const std::string& path, SearchJob& job, Diagnos
     drop_unavailable_solvers(job);
   }
   job.refine.starts = r.count("starts", job.refine.starts);
+  job.refine.certify = r.choice("certify", {"best", "every_start"}, "best") == "every_start"
+                           ? RefineCertify::every_start
+                           : RefineCertify::best;
   r.finish();
 }
 

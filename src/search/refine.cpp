@@ -26,6 +26,10 @@ SolverAvailability solver_availability(Solver s) {
 
 bool solver_available(Solver s) { return solver_availability(s).available; }
 
+std::string to_string(RefineCertify c) {
+  return c == RefineCertify::every_start ? "every_start" : "best";
+}
+
 std::string to_string(RefineStatus s) {
   switch (s) {
     case RefineStatus::converged: return "converged";

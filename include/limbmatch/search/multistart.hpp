@@ -1,8 +1,11 @@
 // Multi-start refinement of a search's objectives: every objective is refined
 // from its best kept grid designs (refinement_starts), or from the centre of
-// the design space when the grid kept none, by every solver of the options.
-// The solves are run one after another, in a fixed order, so the result does
-// not depend on the thread count.
+// the design space when the grid kept none, by the first solver of the
+// options; each further solver then solves once from the first solver's best
+// optimum, a second solver's certificate of it (options.certify = best, the
+// default), or from every start as well (every_start). The solves are run one
+// after another, in a fixed order, so the result does not depend on the
+// thread count.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +28,16 @@ struct ObjectiveRefinement {
   Objective objective;
   bool grid_found = false;          // the grid kept a design for this objective
   double grid_best = 0.0;           // its objective value (when grid_found)
-  std::vector<RefineSolve> solves;  // start by start, each with every solver in order
+  std::vector<RefineSolve> solves;  // the first solver start by start, then the others
+                                    // (every_start: start by start, each with every solver)
+  // certify = best: the first solver's best converged solve (index into
+  // solves) and the certificates' largest relative difference from its
+  // objective value, |f - f_best| / max(1, |f_best|), over the certificates
+  // that converged; none when the first solver converged nowhere.
+  static constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::size_t certified = none;
+  double certificate_difference = 0.0;
+  std::size_t certificates_converged = 0;
 };
 
 struct MultistartRefinement {

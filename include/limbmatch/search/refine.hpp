@@ -39,8 +39,19 @@ struct SolverAvailability {
 SolverAvailability solver_availability(Solver s);
 bool solver_available(Solver s);  // solver_availability(s).available
 
+// How refine_multistart uses the solvers after the first.
+enum class RefineCertify {
+  best,         // each once per objective, from the first solver's best converged
+                // optimum: a second solver's certificate of it (every start when the
+                // first solver converged nowhere)
+  every_start,  // every solver from every start
+};
+
+std::string to_string(RefineCertify c);
+
 struct RefineOptions {
   std::vector<Solver> solvers{Solver::nlopt_slsqp, Solver::ipopt};
+  RefineCertify certify = RefineCertify::best;  // refine_multistart only
   std::size_t starts = 4;               // best grid designs used as starts, per objective, >= 1
   double equality_tolerance = 1e-12;    // relative, per matched coefficient: the solvers' target
                                         // (SLSQP/COBYLA constraint tolerance, Ipopt constr_viol_tol)
