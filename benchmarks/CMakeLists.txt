@@ -12,3 +12,9 @@ limbmatch_benchmark(dynamics_bench)
 include(${CMAKE_CURRENT_LIST_DIR}/simulation.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/search.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/jobs.cmake)
+
+# The load client of benchmarks/harness/serve_bench.py (limbmatch serve).
+find_package(Threads REQUIRED)
+add_executable(serve_load serve_load.cpp)
+target_compile_options(serve_load PRIVATE ${LIMBMATCH_WARNINGS})
+target_link_libraries(serve_load PRIVATE PkgConfig::HTTPLIB Threads::Threads)

@@ -2,7 +2,11 @@
 // rtol = atol = 1e-10) on each path with a reused workspace.
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "bench_support.hpp"
+#include "limbmatch/io/simulation_json.hpp"
 #include "limbmatch/sim/simulate.hpp"
 
 namespace limbmatch {
@@ -38,6 +42,52 @@ BENCHMARK_CAPTURE(BM_SysHSwing, bodies_dopri5, DynamicsPath::bodies, StepperKind
 BENCHMARK_CAPTURE(BM_SysHSwing, bodies_bulirsch_stoer, DynamicsPath::bodies,
                   StepperKind::bulirsch_stoer)
     ->Unit(benchmark::kMicrosecond);
+
+// The parts of one answer to `limbmatch simulate` (and POST /v1/simulate) on
+// problems/sys_h_swing.json (2 s, 201 samples): reading the document,
+// simulating with samples, writing the result document.
+std::string swing_text() {
+  std::ifstream in(LIMBMATCH_SOURCE_DIR "/problems/sys_h_swing.json");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void BM_SwingDocument_Read(benchmark::State& state) {
+  const std::string text = swing_text();
+  for (auto _ : state) {
+    Diagnostics diag;
+    const SimulationFile file = parse_simulation(parse_json_text(text, "swing"), diag);
+    benchmark::DoNotOptimize(file.scenario.duration);
+  }
+}
+BENCHMARK(BM_SwingDocument_Read)->Unit(benchmark::kMicrosecond);
+
+void BM_SwingDocument_Simulate(benchmark::State& state) {
+  Diagnostics diag;
+  const SimulationFile file = parse_simulation(parse_json_text(swing_text(), "swing"), diag);
+  for (auto _ : state) {
+    const SimResult result = simulate(file.limb, file.scenario, DynamicsPath::bodies);
+    benchmark::DoNotOptimize(result.samples.data());
+  }
+}
+BENCHMARK(BM_SwingDocument_Simulate)->Unit(benchmark::kMicrosecond);
+
+void BM_SwingDocument_Write(benchmark::State& state) {
+  Diagnostics diag;
+  const SimulationFile file = parse_simulation(parse_json_text(swing_text(), "swing"), diag);
+  const SimResult result = simulate(file.limb, file.scenario, DynamicsPath::bodies);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    std::ostringstream out;
+    write_simulation_json(out, result, file.scenario, DynamicsPath::bodies, 1);
+    bytes = out.view().size();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+  state.counters["samples"] = static_cast<double>(result.samples.size());
+}
+BENCHMARK(BM_SwingDocument_Write)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace limbmatch

@@ -2,9 +2,14 @@
 // nlohmann's dump() for the same document, at every indentation.
 #include "limbmatch/io/json_writer.hpp"
 
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "limbmatch/io/scenario_json.hpp"
+#include "limbmatch/io/simulation_json.hpp"
+#include "test_support.hpp"
 
 namespace limbmatch {
 namespace {
@@ -88,6 +93,47 @@ TEST(JsonWriter, LargeArrayElementByElement) {
   w.end_object();
   EXPECT_EQ(out.str(), expected.dump(2));
   EXPECT_EQ(Json::parse(out.str()), expected);
+}
+
+// number() and boolean() write what dump() writes for the same scalar.
+TEST(JsonWriter, ScalarsAsDumpWritesThem) {
+  for (double x : {0.0, -0.0, 2.0, -3.5, 0.1, 1e-5, 1.5e-4, 123456789012345680.0, 1e15, 1e16,
+                   1e21, 9.620082508376981e-14, -43.287778447803205, 5e-324,
+                   std::numeric_limits<double>::max(), std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::infinity()}) {
+    std::ostringstream out;
+    JsonWriter w(out, 1);
+    w.begin_array();
+    w.number(x);
+    w.boolean(x > 0.0);
+    w.end_array();
+    EXPECT_EQ(out.str(), Json::array({x, x > 0.0}).dump(1)) << x;
+  }
+}
+
+// A swing's document, written in pieces (samples without a Json each), is
+// the dump of the document built from sample_json and event_json.
+TEST(JsonWriter, SimulationDocumentIsTheDumpOfItsJson) {
+  const SimulationFile input = load_simulation_file(test::source_path("problems/sys_h_swing.json"));
+  const SimResult result = simulate(input.limb, input.scenario, DynamicsPath::bodies);
+  ASSERT_GT(result.samples.size(), 100u);
+  ASSERT_FALSE(result.events.empty());
+  Json doc = {{"status", to_string(result.status)},
+              {"message", result.message},
+              {"path", to_string(DynamicsPath::bodies)},
+              {"end_time", result.end_time},
+              {"steps", result.steps},
+              {"rhs_evaluations", result.rhs_evaluations},
+              {"scenario", scenario_to_json(input.scenario)},
+              {"samples", Json::array()},
+              {"events", Json::array()}};
+  for (const Sample& s : result.samples) doc["samples"].push_back(sample_json(s));
+  for (const Event& e : result.events) doc["events"].push_back(event_json(e));
+  for (int indent : {-1, 0, 1, 2}) {
+    std::ostringstream out;
+    write_simulation_json(out, result, input.scenario, DynamicsPath::bodies, indent);
+    EXPECT_TRUE(out.str() == doc.dump(indent)) << "indent " << indent;
+  }
 }
 
 }  // namespace

@@ -30,7 +30,10 @@ PY = "/usr/bin/python3"
 JOBS = HERE / "jobs"
 
 WANTED_TARGETS = ["limbmatch", "dynamics_bench", "refine_bench", "simulate_bench",
-                  "enumerate_bench", "swing_scaling_bench", "search_scaling_bench"]
+                  "enumerate_bench", "swing_scaling_bench", "search_scaling_bench",
+                  "serve_load"]
+# Built but not Google Benchmark programs: serve_load is serve_bench.py's client.
+NOT_GBENCH = {"limbmatch", "serve_load"}
 
 # Answer checks (each tolerance with its reason).
 # Final swing state against the tight (1e-13) reference, every component: a
@@ -840,7 +843,7 @@ def main():
 
     micro_docs = {}
     for prog in present:
-        if prog == "limbmatch":
+        if prog in NOT_GBENCH:
             continue
         try:
             micro_docs[prog] = gbench(bench_path(args.build_dir, prog), repetitions=args.repetitions,
@@ -860,7 +863,7 @@ def main():
     service = None
     try:
         service = python_json([HERE / "serve_bench.py", "--cli", Path(args.build_dir) / "limbmatch",
-                               "--seconds", "1" if args.quick else "3"], timeout=600)
+                               "--seconds", "1", "--rounds", "1" if args.quick else "5"], timeout=600)
         log("service:", json.dumps(service))
     except Exception as e:  # an older build without `limbmatch serve`
         log(f"service: {e}")

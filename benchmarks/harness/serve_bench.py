@@ -2,16 +2,24 @@
 """The service against the process path, in one run (README "Service"):
 
 - POST /v1/simulate round trips per second on the Sys H swing
-  (problems/sys_h_swing.json) from 1 and 4 concurrent clients (keep-alive
-  connections), against `limbmatch simulate` started as a process per swing;
+  (problems/sys_h_swing.json, 201 samples, a 154 kB answer) from 1 and 4
+  concurrent clients (keep-alive connections), against `limbmatch simulate`
+  started as a process per swing;
 - GET /v1/jobs/{id} status polls per second (1 and 4 clients);
 - a job through the service (submit, poll every 2 ms, fetch results.json)
   against `limbmatch run` on the same job: the overhead is the difference
   of the medians.
 
-    /usr/bin/python3 benchmarks/harness/serve_bench.py --cli build/limbmatch [--seconds 3]
+Every rate is the median of --rounds measurements of --seconds each. The
+rates are measured twice: from Python's http.client (threads, one GIL, so
+it saturates before the service does) and from serve_load, a C++ client
+(benchmarks/serve_load.cpp, built beside the benchmarks; --load-client).
 
-Prints one JSON document; nothing is asserted (timings never are).
+    /usr/bin/python3 benchmarks/harness/serve_bench.py --cli build/limbmatch [--seconds 1]
+
+--server names another limbmatch to serve (e.g. an older build, to compare
+in one run); --cli stays the process path. Prints one JSON document;
+nothing is asserted (timings never are).
 """
 import argparse
 import http.client
@@ -87,6 +95,18 @@ def process_rate(cli, swing, seconds):
     return n / (time.monotonic() - t0)
 
 
+def native_rate(client, port, n_clients, seconds, method, path, body_file=None):
+    """Requests per second from serve_load (C++, one keep-alive connection per thread)."""
+    cmd = [client, str(port), str(n_clients), str(seconds), method, path]
+    if body_file:
+        cmd.append(body_file)
+    return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)["per_s"]
+
+
+def median_of(rounds, measure):
+    return statistics.median(measure() for _ in range(rounds))
+
+
 def job_through_service(port, job_text):
     conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
     t0 = time.monotonic()
@@ -110,31 +130,49 @@ def job_through_service(port, job_text):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cli", default=os.path.join(ROOT, "build", "limbmatch"))
-    parser.add_argument("--seconds", type=float, default=3.0, help="per measured rate")
+    parser.add_argument("--server", help="the limbmatch that serves (default: --cli)")
+    parser.add_argument("--load-client", help="serve_load (default: benchmarks/serve_load beside --cli)")
+    parser.add_argument("--seconds", type=float, default=1.0, help="per measured rate")
+    parser.add_argument("--rounds", type=int, default=5, help="measurements per rate (the median)")
     parser.add_argument("--repeats", type=int, default=7, help="jobs per path")
     parser.add_argument("--job", default=os.path.join(ROOT, "problems", "sys_h_kinematic.json"))
     args = parser.parse_args()
+    client = args.load_client or os.path.join(os.path.dirname(os.path.abspath(args.cli)),
+                                              "benchmarks", "serve_load")
+    if not os.access(client, os.X_OK):
+        client = None
     swing = os.path.join(ROOT, "problems", "sys_h_swing.json")
     swing_text = open(swing, "rb").read()
     job_text = open(args.job, "rb").read()
     data = tempfile.mkdtemp(prefix="limbmatch_serve_bench_")
-    proc, port = start_server(args.cli, data)
-    out = {"cores": os.cpu_count(), "load": os.getloadavg()[0]}
+    proc, port = start_server(args.server or args.cli, data)
+    out = {"cores": os.cpu_count(), "load_start": os.getloadavg(), "seconds": args.seconds,
+           "rounds": args.rounds, "native_client": client is not None}
     try:
-        proc_rate = process_rate(args.cli, swing, args.seconds)
+        proc_rate = median_of(args.rounds, lambda: process_rate(args.cli, swing, args.seconds))
         out["simulate_process_per_s"] = proc_rate
         for n in (1, 4):
-            r = rate(port, n, args.seconds, lambda: ("POST", "/v1/simulate", swing_text))
+            r = median_of(args.rounds, lambda: rate(
+                port, n, args.seconds, lambda: ("POST", "/v1/simulate", swing_text)))
             out[f"simulate_service_{n}_clients_per_s"] = r
             out[f"simulate_speedup_{n}_clients"] = r / proc_rate
+            if client:
+                r = median_of(args.rounds, lambda: native_rate(
+                    client, port, n, args.seconds, "POST", "/v1/simulate", swing))
+                out[f"simulate_service_{n}_native_clients_per_s"] = r
+                out[f"simulate_speedup_{n}_native_clients"] = r / proc_rate
 
         conn = http.client.HTTPConnection("127.0.0.1", port)
         conn.request("POST", "/v1/jobs", body=job_text, headers={"Content-Type": "application/json"})
         job_id = json.loads(conn.getresponse().read())["id"]
         conn.close()
         for n in (1, 4):
-            out[f"status_polls_{n}_clients_per_s"] = rate(
-                port, n, args.seconds, lambda: ("GET", "/v1/jobs/" + job_id, None))
+            out[f"status_polls_{n}_clients_per_s"] = median_of(args.rounds, lambda: rate(
+                port, n, args.seconds, lambda: ("GET", "/v1/jobs/" + job_id, None)))
+            if client:
+                out[f"status_polls_{n}_native_clients_per_s"] = median_of(
+                    args.rounds, lambda: native_rate(client, port, n, args.seconds, "GET",
+                                                     "/v1/jobs/" + job_id))
 
         service, cli = [], []
         for i in range(args.repeats):
@@ -150,6 +188,7 @@ def main():
         proc.terminate()
         proc.wait(timeout=10)
         shutil.rmtree(data, ignore_errors=True)
+    out["load_end"] = os.getloadavg()
     json.dump(out, sys.stdout, indent=2)
     print()
 

@@ -1,6 +1,7 @@
 // `limbmatch serve --data DIR ...`: the solver service (service/service.hpp).
 // SIGINT and SIGTERM stop it: no new requests, running jobs cancelled and
 // marked interrupted, exit 0.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 
@@ -69,6 +70,13 @@ void add_serve(CLI::App& app, Action& action) {
       service::ServiceOptions options = args->options;
       options.max_points = static_cast<std::uint64_t>(*max_points);
       if (!args->token_file.empty()) options.token = read_token(args->token_file);
+      // A request's buffers (a swing's 150 kB answer, a result file) are
+      // above glibc's default mmap threshold: each would be mapped, faulted
+      // in page by page and unmapped again, which costs more than writing
+      // the answer. Freed memory stays with the process instead (up to
+      // 64 MiB per arena before it is returned).
+      mallopt(M_MMAP_THRESHOLD, 32 << 20);
+      mallopt(M_TRIM_THRESHOLD, 64 << 20);
       // The signals go to one thread that stops the service; every other
       // thread (started below) inherits the mask.
       sigset_t signals;

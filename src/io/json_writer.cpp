@@ -1,17 +1,46 @@
 #include "limbmatch/io/json_writer.hpp"
 
+#include <array>
 #include <cassert>
+#include <cmath>
 #include <string>
+
+#include <nlohmann/detail/conversions/to_chars.hpp>
 
 namespace limbmatch {
 
-JsonWriter::JsonWriter(std::ostream& os, int indent) : os_(os), indent_(indent) {}
+JsonWriter::JsonWriter(std::ostream& os, int indent) : os_(os), out_(os.rdbuf()), indent_(indent) {}
+
+void JsonWriter::put(char c) {
+  if (out_ == nullptr || out_->sputc(c) == std::char_traits<char>::eof()) os_.setstate(std::ios::badbit);
+}
+
+void JsonWriter::write(std::string_view text) {
+  const auto n = static_cast<std::streamsize>(text.size());
+  if (out_ == nullptr || out_->sputn(text.data(), n) != n) os_.setstate(std::ios::badbit);
+}
 
 void JsonWriter::newline(std::size_t depth) {
   if (indent_ < 0) return;
-  os_.put('\n');
-  for (std::size_t i = 0; i < depth * static_cast<std::size_t>(indent_); ++i) os_.put(' ');
+  put('\n');
+  spaces(depth * static_cast<std::size_t>(indent_));
 }
+
+void JsonWriter::spaces(std::size_t n) {
+  if (spaces_.size() < n) spaces_.resize(n, ' ');
+  write(std::string_view(spaces_).substr(0, n));
+}
+
+namespace {
+
+// A key dump() writes as it is: printable ASCII without quote or backslash.
+bool plain(std::string_view name) {
+  for (const char c : name)
+    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') return false;
+  return true;
+}
+
+}  // namespace
 
 void JsonWriter::before_value() {
   started_ = true;
@@ -22,7 +51,7 @@ void JsonWriter::before_value() {
   if (stack_.empty()) return;
   Level& level = stack_.back();
   assert(!level.object && "an object member needs key() first");
-  if (!level.empty) os_.put(',');
+  if (!level.empty) put(',');
   level.empty = false;
   newline(stack_.size());
 }
@@ -30,22 +59,29 @@ void JsonWriter::before_value() {
 void JsonWriter::key(std::string_view name) {
   assert(!stack_.empty() && stack_.back().object && !after_key_);
   Level& level = stack_.back();
-  if (!level.empty) os_.put(',');
+  if (!level.empty) put(',');
   level.empty = false;
   newline(stack_.size());
-  os_ << Json(std::string(name)).dump() << (indent_ < 0 ? ":" : ": ");
+  if (plain(name)) {
+    put('"');
+    write(name);
+    put('"');
+  } else {
+    write(Json(std::string(name)).dump());
+  }
+  write(indent_ < 0 ? ":" : ": ");
   after_key_ = true;
 }
 
 void JsonWriter::begin_object() {
   before_value();
-  os_.put('{');
+  put('{');
   stack_.push_back({true, true});
 }
 
 void JsonWriter::begin_array() {
   before_value();
-  os_.put('[');
+  put('[');
   stack_.push_back({false, true});
 }
 
@@ -54,7 +90,7 @@ void JsonWriter::end_object() {
   const bool empty = stack_.back().empty;
   stack_.pop_back();
   if (!empty) newline(stack_.size());
-  os_.put('}');
+  put('}');
 }
 
 void JsonWriter::end_array() {
@@ -62,14 +98,14 @@ void JsonWriter::end_array() {
   const bool empty = stack_.back().empty;
   stack_.pop_back();
   if (!empty) newline(stack_.size());
-  os_.put(']');
+  put(']');
 }
 
 void JsonWriter::value(const Json& v) {
   before_value();
   const std::string text = v.dump(indent_);
   if (indent_ <= 0 || stack_.empty()) {
-    os_ << text;
+    write(text);
     return;
   }
   // dump() lays the value out from column 0; every newline in it is layout
@@ -77,11 +113,29 @@ void JsonWriter::value(const Json& v) {
   const std::size_t shift = stack_.size() * static_cast<std::size_t>(indent_);
   std::size_t from = 0;
   for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', from)) {
-    os_.write(text.data() + from, static_cast<std::streamsize>(at + 1 - from));
-    for (std::size_t i = 0; i < shift; ++i) os_.put(' ');
+    write(std::string_view(text).substr(from, at + 1 - from));
+    spaces(shift);
     from = at + 1;
   }
-  os_.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
+  write(std::string_view(text).substr(from));
+}
+
+void JsonWriter::number(double x) {
+  before_value();
+  if (!std::isfinite(x)) {
+    write("null");
+    return;
+  }
+  // nlohmann's own formatting (Grisu2 and its layout), so that the text is
+  // dump()'s to the byte.
+  std::array<char, 64> buf;
+  const char* end = nlohmann::detail::to_chars(buf.data(), buf.data() + buf.size(), x);
+  write({buf.data(), static_cast<std::size_t>(end - buf.data())});
+}
+
+void JsonWriter::boolean(bool b) {
+  before_value();
+  write(b ? "true" : "false");
 }
 
 void JsonWriter::members(const Json& object) {

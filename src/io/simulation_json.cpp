@@ -21,6 +21,43 @@ Json state_json(const SwingState& s, bool locked) {
           {"locked", locked}};
 }
 
+// sample_json(s) as the writer's pieces, a Json built for none: a swing's
+// samples are most of its document. Keys in nlohmann's (sorted) order, so
+// that the text is the dump of sample_json's.
+void write_sample(JsonWriter& w, const Sample& s) {
+  const auto pair = [&w](const char* key, const Vec2& v) {
+    w.key(key);
+    w.begin_array();
+    w.number(v.x());
+    w.number(v.y());
+    w.end_array();
+  };
+  const auto number = [&w](const char* key, double x) {
+    w.key(key);
+    w.number(x);
+  };
+  w.begin_object();
+  number("energy", s.energy);
+  pair("foot", s.foot);
+  number("hip", s.state.theta1);
+  number("hip_acc", s.theta1_acc);
+  pair("hip_force", s.forces.hip);
+  pair("hip_force_link", s.forces.hip_link);
+  number("hip_rate", s.state.theta1_rate);
+  number("knee", s.state.knee());
+  number("knee_acc", s.knee_acc());
+  pair("knee_force", s.forces.knee);
+  pair("knee_force_link", s.forces.knee_link);
+  number("knee_rate", s.state.knee_rate());
+  w.key("locked");
+  w.boolean(s.locked);
+  number("shank", s.state.phi);
+  number("shank_acc", s.phi_acc);
+  number("shank_rate", s.state.phi_rate);
+  number("t", s.t);
+  w.end_object();
+}
+
 }  // namespace
 
 SimulationFile parse_simulation(const Json& doc, Diagnostics& diag) {
@@ -105,7 +142,7 @@ void write_simulation_json(std::ostream& os, const SimResult& result, const Scen
     w.key(k);
     if (k == "samples") {
       w.begin_array();
-      for (const Sample& s : result.samples) w.value(sample_json(s));
+      for (const Sample& s : result.samples) write_sample(w, s);
       w.end_array();
     } else if (k == "events") {
       w.begin_array();

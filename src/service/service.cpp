@@ -94,9 +94,16 @@ Json error_object(const std::string& code, const std::string& message,
   return {{"code", code}, {"message", message}, {"problems", problems}};
 }
 
-void send_json(httplib::Response& res, int status, const Json& body) {
+// The body moved in: httplib's set_content copies it.
+void set_body(httplib::Response& res, int status, std::string body, const char* content_type) {
   res.status = status;
-  res.set_content(body.dump(2) + "\n", "application/json");
+  res.body = std::move(body);
+  res.headers.erase("Content-Type");
+  res.set_header("Content-Type", content_type);
+}
+
+void send_json(httplib::Response& res, int status, const Json& body) {
+  set_body(res, status, body.dump(2) + "\n", "application/json");
 }
 
 void send_error(httplib::Response& res, int status, const std::string& code,
@@ -679,8 +686,7 @@ struct Service::Impl {
     std::string content;
     if (!read_whole_file((fs::path(job_dir(id)) / name).string(), content))
       return send_error(res, 500, "internal", "the job's file " + name + " cannot be read");
-    res.status = 200;
-    res.set_content(std::move(content), content_type_of(name).c_str());
+    set_body(res, 200, std::move(content), content_type_of(name).c_str());
   }
 
   void synchronous(const std::string& what, const httplib::Request& req, httplib::Response& res) {
@@ -722,8 +728,7 @@ struct Service::Impl {
         std::ostringstream out;
         write_simulation_json(out, result, input.scenario, path, 1);
         out << '\n';
-        res.status = 200;
-        res.set_content(std::move(out).str(), "application/json");
+        set_body(res, 200, std::move(out).str(), "application/json");
       } else {  // validate
         const Job job = parse_job(*doc, "job");
         send_json(res, 200, validation_json(job, "?force=true"));

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <ostream>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -39,6 +40,11 @@ class JsonWriter {
   // A whole value: an array element, a member's value after key(), or the
   // document itself.
   void value(const Json& v);
+  // Scalars written straight to the stream, in the very text dump() gives
+  // them (a non-finite number as null), without a Json built: for the
+  // elements of a large array, such as a simulation's samples.
+  void number(double x);
+  void boolean(bool b);
   // Every member of a Json object, in its order, as key() + value().
   void members(const Json& object);
 
@@ -52,9 +58,16 @@ class JsonWriter {
   };
   void before_value();  // separator, newline and indentation for a new value
   void newline(std::size_t depth);
+  void spaces(std::size_t n);
+  // Straight to the stream's buffer (no sentry per character); a failed
+  // write sets the stream's badbit, as the stream's own would.
+  void put(char c);
+  void write(std::string_view text);
 
   std::ostream& os_;
+  std::streambuf* out_;
   int indent_;
+  std::string spaces_;  // indentation, written in one piece
   std::vector<Level> stack_;
   bool after_key_ = false;
   bool started_ = false;
