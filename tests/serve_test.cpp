@@ -397,6 +397,68 @@ TEST(Serve, FullQueueAndCancellation) {
   EXPECT_EQ(body_of(c.Get("/v1/jobs?status=cancelled"))["jobs"].size(), 2u);
 }
 
+// Polls until the running job is in `phase` (its work under way).
+Json wait_for_phase(httplib::Client& c, const std::string& id, const std::string& phase) {
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  Json s;
+  while (Clock::now() < deadline) {
+    s = job_status(c, id);
+    if (s.value("status", "") != "queued" && s.value("status", "") != "running") break;
+    if (s["phase"] == phase) return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ADD_FAILURE() << "job " << id << " never in phase " << phase << ": " << s.dump();
+  return s;
+}
+
+// Cancellation is per job (its own token, polled within 0.1 s of work): of
+// two jobs searching side by side, DELETE stops the one it names, promptly,
+// and the other searches on. DELETE answers once the job has ended (it
+// waits up to 2 s), so its round trip is the time from the request to the
+// work stopping; a token nobody polled would leave the job running past
+// that wait. The bound is generous for a loaded machine (and
+// AddressSanitizer); the latency is printed.
+TEST(Serve, CancellingARunningJobStopsItsWorkAndNoOther) {
+  Server server(fresh_dir("cancel"), {"--max-running", "2", "--max-points", "1e15", "--quiet"});
+  auto c = server.client();
+  const std::string first = submit(c, long_job());
+  const std::string second = submit(c, long_job());
+  wait_for_phase(c, first, "search");
+  wait_for_phase(c, second, "search");
+  const auto t0 = Clock::now();
+  auto deleted = c.Delete("/v1/jobs/" + first);
+  const double latency = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_TRUE(deleted);
+  EXPECT_EQ(deleted->status, 200);
+  const Json cancelled = body_of(deleted);
+  EXPECT_EQ(cancelled["status"], "cancelled") << deleted->body;
+  EXPECT_EQ(cancelled["error"]["code"], "cancelled");
+  EXPECT_FALSE(cancelled["finished_at"].is_null());
+  EXPECT_LT(latency, 2.0);
+  std::printf("[ cancel   ] DELETE to the job's end: %.1f ms\n", 1000.0 * latency);
+  RecordProperty("cancel_latency_ms", static_cast<int>(1000.0 * latency));
+  // The phases it went through are recorded; the search was cut short.
+  ASSERT_TRUE(cancelled["phases"].is_array());
+  EXPECT_EQ(job_status(c, first)["status"], "cancelled");  // and stays so
+
+  // The other job's token was not touched: it still searches.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const Json other = job_status(c, second);
+  EXPECT_EQ(other["status"], "running") << other.dump();
+  EXPECT_EQ(other["phase"], "search");
+  auto health = body_of(c.Get("/v1/health"));
+  EXPECT_EQ(health["running"], 1);
+
+  const auto t1 = Clock::now();
+  auto second_deleted = c.Delete("/v1/jobs/" + second);
+  const double second_latency = std::chrono::duration<double>(Clock::now() - t1).count();
+  ASSERT_TRUE(second_deleted);
+  EXPECT_EQ(body_of(second_deleted)["status"], "cancelled") << second_deleted->body;
+  EXPECT_LT(second_latency, 2.0);
+  std::printf("[ cancel   ] the second job: %.1f ms\n", 1000.0 * second_latency);
+  EXPECT_EQ(body_of(c.Get("/v1/health"))["running"], 0);
+}
+
 // A raw request: what httplib::Client would not send.
 std::string raw_request(int port, const std::string& text, bool half_close) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
