@@ -28,6 +28,13 @@ include(${CMAKE_CURRENT_LIST_DIR}/reproduction.cmake)
 # limbmatch serve over real HTTP on loopback (an httplib client).
 limbmatch_test(serve_test)
 target_link_libraries(serve_test PRIVATE PkgConfig::HTTPLIB)
+# schema/openapi.json: valid OpenAPI 3.0 (the specification's JSON Schema,
+# Debian's openapi-specification), and every answer of a real service as the
+# document declares it (tests/openapi_check.py).
+add_test(NAME OpenApi.DocumentAndServiceAnswers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/openapi_check.py
+                 --cli $<TARGET_FILE:limbmatch> --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(OpenApi.DocumentAndServiceAnswers PROPERTIES TIMEOUT 300)
 if(LIMBMATCH_INSTALL)
   include(${CMAKE_CURRENT_LIST_DIR}/package.cmake)
 endif()
