@@ -49,15 +49,16 @@ limbmatch_layer(app
 
 # The solver service (limbmatch serve): HTTP by cpp-httplib (Debian builds it
 # as a shared library; its flags come from pkg-config), job records in
-# SQLite. Not part of limbmatch::limbmatch: the program links it, and its
-# dependencies stay out of the installed package.
+# SQLite. Not part of limbmatch::limbmatch, whose users need neither: it is
+# limbmatch::service, a target of its own (installed too, as the package's
+# component `service`, which finds the two for its users).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 find_package(SQLite3 REQUIRED)
 limbmatch_layer(service
   SOURCES service/job_store.cpp service/service.cpp
   LAYERS app
-  PRIVATE TBB::tbb $<BUILD_INTERFACE:PkgConfig::HTTPLIB> $<BUILD_INTERFACE:SQLite::SQLite3>)
+  PRIVATE TBB::tbb PkgConfig::HTTPLIB SQLite::SQLite3)
 
 # The one library target users link (limbmatch::limbmatch, also when
 # installed): every layer, and the public headers.
@@ -70,10 +71,17 @@ target_include_directories(limbmatch_library INTERFACE
   $<BUILD_INTERFACE:${LIMBMATCH_GENERATED_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
+# The service as a library (limbmatch::service, also when installed):
+# service/service.hpp over the whole of limbmatch::limbmatch.
+add_library(limbmatch_service_library INTERFACE)
+add_library(limbmatch::service ALIAS limbmatch_service_library)
+set_target_properties(limbmatch_service_library PROPERTIES EXPORT_NAME service)
+target_link_libraries(limbmatch_service_library INTERFACE limbmatch_library limbmatch_service)
+
 add_executable(limbmatch
   cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp
   cli/serve.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
-target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch limbmatch_service CLI11::CLI11)
+target_link_libraries(limbmatch PRIVATE limbmatch::service CLI11::CLI11)
 # build/limbmatch, as the scripts and the documents call it.
 set_target_properties(limbmatch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,7 +1,9 @@
 # Package.ConsumerBuildsAgainstInstalledPackage (tests/package.cmake), run as
 # cmake -P: installs the build into a fresh prefix, builds examples/consumer
 # against it with find_package(limbmatch), runs it from its build tree and
-# installed into the prefix, and checks what it prints.
+# installed into the prefix, and checks what it prints; then builds
+# examples/service (find_package(limbmatch COMPONENTS service), the embedded
+# solver service) and runs it.
 #   -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR= -DGENERATOR= -DCXX_COMPILER=
 #   -DLAUNCHER= -DBUILD_TYPE= -DLIBDIR= -DBINDIR= -DWITH_IPOPT= -DVERSION=
 
@@ -21,16 +23,18 @@ endfunction()
 
 set(prefix ${WORK_DIR}/prefix)
 set(consumer ${WORK_DIR}/consumer-build)
+set(embedder ${WORK_DIR}/service-build)
 file(REMOVE_RECURSE ${WORK_DIR})
 
 run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 
 # Consumers need neither Boost nor CLI11 nor Ipopt (the build's private,
-# header-only or loaded-at-run-time dependencies).
+# header-only or loaded-at-run-time dependencies), nor, unless they ask for
+# the service, cpp-httplib (pkg-config) or SQLite.
 file(GLOB targets_files ${prefix}/${LIBDIR}/cmake/limbmatch/limbmatchTargets*.cmake)
 foreach(f IN LISTS targets_files)
   file(READ ${f} text)
-  foreach(private Boost CLI11 PkgConfig ipopt\\.so\\.)
+  foreach(private Boost CLI11 PkgConfig SQLite ipopt\\.so\\.)
     if(text MATCHES "${private}")
       message(FATAL_ERROR "${f} refers to ${private}")
     endif()
@@ -75,3 +79,18 @@ expect("${out}" "verify refined design: verified\n")
 
 run("installed limbmatch --version" ${prefix}/${BINDIR}/limbmatch --version)
 expect("${out}" "^${VERSION}")
+
+# The service, embedded: its own set of targets, with httplib and SQLite.
+if(NOT EXISTS ${prefix}/${LIBDIR}/cmake/limbmatch/limbmatchServiceTargets.cmake)
+  message(FATAL_ERROR "limbmatchServiceTargets.cmake is not installed")
+endif()
+run("configure the service embedder" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/service -B ${embedder}
+    -G ${GENERATOR} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
+    ${launcher} -DCMAKE_PREFIX_PATH=${prefix})
+run("build the service embedder" ${CMAKE_COMMAND} --build ${embedder})
+run("run the service embedder" ${embedder}/limbmatch_embedded_service ${WORK_DIR}/service-data)
+message(STATUS "limbmatch_embedded_service:\n${out}")
+expect("${out}" "status line: HTTP/1.1 200 OK\nhealth: ok\nstopped\n")
+if(NOT EXISTS ${WORK_DIR}/service-data/jobs.sqlite)
+  message(FATAL_ERROR "the embedded service kept no job records in ${WORK_DIR}/service-data")
+endif()
