@@ -7,8 +7,8 @@
   started as a process per swing;
 - GET /v1/jobs/{id} status polls per second (1 and 4 clients);
 - a job through the service (submit, poll every 2 ms, fetch results.json)
-  against `limbmatch run` on the same job: the overhead is the difference
-  of the medians.
+  against `limbmatch run` on the same job and as many threads: the overhead
+  is the difference of the medians.
 
 Every rate is the median of --rounds measurements of --seconds each. The
 rates are measured twice: from Python's http.client (threads, one GIL, so
@@ -174,12 +174,20 @@ def main():
                     args.rounds, lambda: native_rate(client, port, n, args.seconds, "GET",
                                                      "/v1/jobs/" + job_id))
 
+        # The same job on as many threads each way: the service gives a job
+        # its share of the cores (threads_per_job), `limbmatch run` all.
+        conn = http.client.HTTPConnection("127.0.0.1", port)
+        conn.request("GET", "/v1/health")
+        threads = json.loads(conn.getresponse().read())["threads_per_job"]
+        conn.close()
+        out["job_threads"] = threads
         service, cli = [], []
         for i in range(args.repeats):
             service.append(job_through_service(port, job_text))
             outdir = os.path.join(data, f"cli{i}")
             t0 = time.monotonic()
-            subprocess.run([args.cli, "run", args.job, "--out", outdir, "--quiet"], check=True)
+            subprocess.run([args.cli, "run", args.job, "--out", outdir, "--quiet",
+                            "--threads", str(threads)], check=True)
             cli.append(time.monotonic() - t0)
         out["job_service_median_s"] = statistics.median(service)
         out["job_cli_median_s"] = statistics.median(cli)

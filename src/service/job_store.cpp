@@ -144,6 +144,15 @@ void JobStore::insert(JobRecord& r) {
 
 void JobStore::set_running(const std::string& id, double started) {
   const std::lock_guard lock(mutex_);
+  // Not synced (synchronous=NORMAL for this one commit, in WAL mode): it
+  // survives kill -9 (the WAL is in the OS's hands), and a power cut can
+  // only take it back to queued, from which the job runs again; the job's
+  // next commit, synced, carries it to disk. A job starts a sync sooner.
+  exec(db_->handle, "PRAGMA synchronous=NORMAL");
+  struct Restore {  // FULL again, also when the update throws
+    sqlite3* db;
+    ~Restore() { sqlite3_exec(db, "PRAGMA synchronous=FULL", nullptr, nullptr, nullptr); }
+  } restore{db_->handle};
   Statement s(db_->handle, "UPDATE jobs SET status = 'running', started = ?2 WHERE id = ?1");
   s.bind(1, id).bind(2, started);
   s.step();

@@ -250,8 +250,10 @@ struct Service::Impl {
         queue.pop_front();
         job = std::make_shared<RunningJob>();
         running[id] = job;
-        store.set_running(id, unix_now());
       }
+      // Outside the lock: status polls wait for no commit. A DELETE that
+      // comes first finds the job in `running`; its token stops it at once.
+      store.set_running(id, unix_now());
       execute(id, *job);
       {
         const std::lock_guard lock(mutex);

@@ -1,6 +1,8 @@
 // The service's job records: one SQLite database in the data directory
 // (WAL mode, synchronous=FULL), one transaction per state change, so that a
-// job accepted with 202 survives `kill -9` and a power cut. A job's results
+// job accepted with 202 survives `kill -9` and a power cut. (The one commit
+// not synced is queued -> running: a power cut may take a job back to
+// queued, to run again.) A job's results
 // are files beside it (DATA/jobs/ID/, written by run_job as one set); the
 // record says where its life stands.
 //
@@ -52,6 +54,7 @@ class JobStore {
 
   void insert(JobRecord& record);  // sets record.seq
   // A state change, one transaction: status, and the fields that go with it.
+  // set_running's commit is not synced (see above).
   void set_running(const std::string& id, double started);
   void set_final(const std::string& id, JobStatus status, double finished,
                  const std::string& error, const std::string& summary);
