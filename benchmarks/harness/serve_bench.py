@@ -8,7 +8,8 @@
 - GET /v1/jobs/{id} status polls per second (1 and 4 clients);
 - a job through the service (submit, poll every 2 ms, fetch results.json)
   against `limbmatch run` on the same job and as many threads: the overhead
-  is the difference of the medians.
+  is the difference of the medians; and the service's time around the run
+  (the round trip less the running time the job records).
 
 Every rate is the median of --rounds measurements of --seconds each. The
 rates are measured twice: from Python's http.client (threads, one GIL, so
@@ -115,16 +116,17 @@ def job_through_service(port, job_text):
     job_id = json.loads(r.read())["id"]
     while True:
         conn.request("GET", "/v1/jobs/" + job_id)
-        status = json.loads(conn.getresponse().read())["status"]
-        if status not in ("queued", "running"):
+        job = json.loads(conn.getresponse().read())
+        if job["status"] not in ("queued", "running"):
             break
         time.sleep(0.002)
     conn.request("GET", f"/v1/jobs/{job_id}/results")
     conn.getresponse().read()
     conn.close()
-    if status != "done":
-        raise RuntimeError("job " + status)
-    return time.monotonic() - t0
+    if job["status"] != "done":
+        raise RuntimeError("job " + job["status"])
+    # The whole round trip, and the job's running time as the service recorded it.
+    return time.monotonic() - t0, job["seconds"]["running"]
 
 
 def main():
@@ -181,9 +183,11 @@ def main():
         threads = json.loads(conn.getresponse().read())["threads_per_job"]
         conn.close()
         out["job_threads"] = threads
-        service, cli = [], []
+        service, cli, around = [], [], []
         for i in range(args.repeats):
-            service.append(job_through_service(port, job_text))
+            total, running = job_through_service(port, job_text)
+            service.append(total)
+            around.append(total - running)
             outdir = os.path.join(data, f"cli{i}")
             t0 = time.monotonic()
             subprocess.run([args.cli, "run", args.job, "--out", outdir, "--quiet",
@@ -192,6 +196,9 @@ def main():
         out["job_service_median_s"] = statistics.median(service)
         out["job_cli_median_s"] = statistics.median(cli)
         out["job_overhead_ms"] = 1000 * (statistics.median(service) - statistics.median(cli))
+        # What the service adds around the run itself: submit (a synced
+        # commit), the wait for a job thread, the last commit, polling, results.
+        out["job_around_run_median_ms"] = 1000 * statistics.median(around)
     finally:
         proc.terminate()
         proc.wait(timeout=10)

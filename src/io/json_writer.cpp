@@ -11,14 +11,6 @@ namespace limbmatch {
 
 JsonWriter::JsonWriter(std::ostream& os, int indent) : os_(os), out_(os.rdbuf()), indent_(indent) {}
 
-void JsonWriter::put(char c) {
-  if (out_ == nullptr || out_->sputc(c) == std::char_traits<char>::eof()) os_.setstate(std::ios::badbit);
-}
-
-void JsonWriter::write(std::string_view text) {
-  const auto n = static_cast<std::streamsize>(text.size());
-  if (out_ == nullptr || out_->sputn(text.data(), n) != n) os_.setstate(std::ios::badbit);
-}
 
 void JsonWriter::newline(std::size_t depth) {
   if (indent_ < 0) return;

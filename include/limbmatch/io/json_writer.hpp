@@ -61,8 +61,14 @@ class JsonWriter {
   void spaces(std::size_t n);
   // Straight to the stream's buffer (no sentry per character); a failed
   // write sets the stream's badbit, as the stream's own would.
-  void put(char c);
-  void write(std::string_view text);
+  void put(char c) {
+    if (out_ == nullptr || out_->sputc(c) == std::char_traits<char>::eof())
+      os_.setstate(std::ios::badbit);
+  }
+  void write(std::string_view text) {
+    const auto n = static_cast<std::streamsize>(text.size());
+    if (out_ == nullptr || out_->sputn(text.data(), n) != n) os_.setstate(std::ios::badbit);
+  }
 
   std::ostream& os_;
   std::streambuf* out_;
