@@ -431,7 +431,7 @@ TEST(Serve, CancellingARunningJobStopsItsWorkAndNoOther) {
   ASSERT_TRUE(deleted);
   EXPECT_EQ(deleted->status, 200);
   const Json cancelled = body_of(deleted);
-  EXPECT_EQ(cancelled["status"], "cancelled") << deleted->body;
+  ASSERT_EQ(cancelled["status"], "cancelled") << deleted->body;
   EXPECT_EQ(cancelled["error"]["code"], "cancelled");
   EXPECT_FALSE(cancelled["finished_at"].is_null());
   EXPECT_LT(latency, 2.0);
