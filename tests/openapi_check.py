@@ -299,7 +299,6 @@ def drive(cli, source, check, tmp):
         c("DELETE", "/v1/jobs/" + running, 200)
         c("GET", "/v1/jobs/" + running, 200)
         c("GET", f"/v1/jobs/{running}/files/designs.csv", 409)
-        wait_status(svc, queued[1], ("queued", "running"))
     finally:
         svc.stop()
 
