@@ -381,20 +381,9 @@ TEST(RunCli, InterruptedSearchPhaseExitsPromptly) {
                           "nothing; nothing printed");
 }
 
-// Under AddressSanitizer a run is about ten times slower: the signal trials
-// below take fewer samples of the moments there (they test signals and
-// files, which the sanitizers do not change).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+// Under AddressSanitizer the signal trials below take fewer samples of the
+// moments (test::kSanitized).
+using test::kSanitized;
 
 // A design job whose write phase is a good part of its run: fine-sampled
 // trajectories of every objective's best design.

@@ -209,6 +209,8 @@ std::string differences(const Json& a, const Json& b) {
   return text;
 }
 
+// Every shipped job; under AddressSanitizer, where each run is some twenty
+// times slower, the three smallest (the service's code paths are the same).
 std::vector<std::string> shipped_jobs() {
   std::vector<std::string> jobs;
   for (const auto& entry : fs::directory_iterator(source_path("problems"))) {
@@ -217,6 +219,12 @@ std::vector<std::string> shipped_jobs() {
     if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().string());
   }
   std::sort(jobs.begin(), jobs.end());
+  if (test::kSanitized)
+    std::erase_if(jobs, [](const std::string& f) {
+      const std::string name = fs::path(f).filename().string();
+      return name != "sys_h_full.json" && name != "sys_h_kinematic.json" &&
+             name != "sys_h_kinematic_grid.json";
+    });
   return jobs;
 }
 
@@ -267,7 +275,7 @@ TEST(Serve, ShippedJobsGiveTheResultsOfLimbmatchRun) {
   auto c = server.client();
   std::vector<std::pair<std::string, std::string>> jobs;  // file, id
   for (const auto& file : shipped_jobs()) jobs.emplace_back(file, submit(c, read_file(file)));
-  ASSERT_GE(jobs.size(), 5u);
+  ASSERT_GE(jobs.size(), test::kSanitized ? 3u : 5u);
   for (const auto& [file, id] : jobs) {
     const std::string dir = fresh_dir("cli_" + fs::path(file).stem().string());
     const auto cli = run_cli("run " + file + " --out " + dir + " --threads 1 --quiet");
@@ -338,7 +346,9 @@ TEST(Serve, SynchronousCallsAnswerAsTheCommandsDo) {
 
 TEST(Serve, EightJobsOnTwoJobThreadsAllFinish) {
   Server server(fresh_dir("eight"), {"--max-running", "2", "--quiet"});
-  const std::string file = source_path("problems/sys_h_kinematic.json");
+  // Under AddressSanitizer the smallest shipped job (24 designs to verify).
+  const std::string file =
+      source_path(test::kSanitized ? "problems/sys_h_full.json" : "problems/sys_h_kinematic.json");
   const std::string dir = fresh_dir("eight_cli");
   ASSERT_EQ(run_cli("run " + file + " --out " + dir + " --threads 1 --quiet").exit_code, 0);
   std::vector<std::future<std::string>> submitted;

@@ -17,6 +17,21 @@
 
 namespace limbmatch::test {
 
+// Whether this test program runs under AddressSanitizer, where a run is
+// ten to twenty times slower: tests of processes, signals and services
+// then take fewer or smaller cases (the sanitizers do not change what they test).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 inline std::string source_path(const std::string& relative) {
   return std::string(LIMBMATCH_SOURCE_DIR) + "/" + relative;
 }
