@@ -68,6 +68,13 @@ class Context:
     def set(self, name, value):
         self.values[name] = float(value)
 
+    def precompute(self, names):
+        """--fast: takes slow values from the committed values.json (a full run wrote them)."""
+        with open(os.path.join(HERE, "values.json")) as f:
+            committed = json.load(f)["values"]
+        for n in names:
+            self.set(n, committed[n])
+
 
 def load(path):
     with open(os.path.join(ROOT, path)) as f:
@@ -204,6 +211,9 @@ def paper1(cx):
             mean_half, lo, hi, n = half_period_stats(t, x)
             cx.set(f"p1.{fig}.{name}_half", mean_half)
             cx.set(f"p1.{fig}.{name}_half_min", lo); cx.set(f"p1.{fig}.{name}_half_max", hi)
+        # other readings of "T1/2": the knee (relative) angle's zero crossings, the spacing of θ1's extrema
+        cx.set(f"p1.{fig}.knee_half", half_period_stats(t, [s["knee"] for s in S])[0])
+        cx.set(f"p1.{fig}.th1_extrema_half", half_period_stats(t, [s["hip_rate"] for s in S])[0])
         E = [s["energy"] for s in S]
         cx.set(f"p1.{fig}.energy", E[0])
         cx.set(f"p1.{fig}.energy_drift", max(abs(v - E[0]) for v in E))
@@ -230,6 +240,104 @@ def paper1(cx):
     cx.set("p1.slow_half", 0.3 / 0.5)
     cx.set("p1.fast_half", 0.7 / 2.0)
     return series
+
+
+# ---------------------------------------------------------------- paper 1, Table 1's own data
+
+# Table 1 (kg, m, kg m^2) and Section 4's frustum dimensions.
+P1_TABLE = {"thigh": dict(L=0.51, m=11.0, c=0.211, I=0.632142, Ixx=0.1564, Izz=0.03077),
+            "shank": dict(L=0.372, m=3.3, c=0.166, I=0.11243, Ixx=0.02319, Izz=0.0034)}
+P1_FRUSTUM = {"thigh": dict(R1=0.095, R2=0.055, rho=1062.0), "shank": dict(R1=0.055, R2=0.040, rho=1088.0)}
+
+
+def p1_cone_limb(model):
+    return {link: {"length": P1_TABLE[link]["L"],
+                   "cones": [{"length": P1_TABLE[link]["L"], "radius_proximal": P1_FRUSTUM[link]["R1"],
+                              "radius_distal": P1_FRUSTUM[link]["R2"], "density": P1_FRUSTUM[link]["rho"],
+                              "inertia": model}]}
+            for link in ("thigh", "shank")}
+
+
+def link_properties(c, l1):
+    """Each link's mass, centre and inertia about its proximal joint from `limbmatch coeffs`."""
+    m2 = c["s"]; m1 = c["k"] - m2
+    return {"thigh": dict(m=m1, c=(c["e"] - m2 * l1) / m1, I=c["f"] - m2 * l1 ** 2),
+            "shank": dict(m=m2, c=c["d"] / m2, I=c["a"])}
+
+
+def max_angle_difference(a, b):
+    n = min(len(a["samples"]), len(b["samples"]))
+    return max(max(abs(a["samples"][i]["hip"] - b["samples"][i]["hip"]),
+                   abs(a["samples"][i]["shank"] - b["samples"][i]["shank"])) for i in range(n))
+
+
+def paper1_data(cx):
+    """Table 1 against the frustum it says it models, and eqs. (32), (33) against each other."""
+    props = {}
+    for model in ("slender", "solid"):
+        shown = cx.write_input(f"p1_cones_{model}.json", dict(
+            {"description": f"Paper 1's thigh and shank as the frustums of its Section 4 (radii, densities), inertia '{model}'."},
+            **p1_cone_limb(model)))
+        c = cx.run("coeffs", cx.abs(shown))
+        props[model] = link_properties(c, P1_TABLE["thigh"]["L"])
+        for k in "adefks":
+            cx.set(f"p1.cone.{model}.{k}", c[k])
+    for link in ("thigh", "shank"):
+        t, fr, sl, so = P1_TABLE[link], P1_FRUSTUM[link], props["slender"][link], props["solid"][link]
+        R1, R2, rho, L = fr["R1"], fr["R2"], fr["rho"], t["L"]
+        cx.set(f"p1.data.{link}.cone_mass", sl["m"])
+        cx.set(f"p1.data.{link}.mass_ratio", t["m"] / sl["m"])
+        cx.set(f"p1.data.{link}.cone_com_cm", 100 * sl["c"])
+        cx.set(f"p1.data.{link}.eq33", 1e4 * sl["I"])           # kg cm^2
+        cx.set(f"p1.data.{link}.solid", 1e4 * so["I"])
+        cx.set(f"p1.data.{link}.eq33_table_mass", 1e4 * sl["I"] * t["m"] / sl["m"])
+        # eq. (32) from the table's own Ixx, Izz, m, c; and the rigid-body transverse inertia Ixx + m c^2
+        cx.set(f"p1.data.{link}.eq32", 1e4 * ((2 * t["Ixx"] - t["Izz"]) / 2 + t["m"] * t["c"] ** 2))
+        cx.set(f"p1.data.{link}.steiner", 1e4 * (t["Ixx"] + t["m"] * t["c"] ** 2))
+        # the frustum's own principal inertias about its centre (kg cm^2)
+        izz = rho * math.pi / 2 * L / 5 * sum(R1 ** i * R2 ** (4 - i) for i in range(5))
+        cx.set(f"p1.data.{link}.cone_izz", 1e4 * izz)
+        cx.set(f"p1.data.{link}.cone_ixx", 1e4 * (so["I"] - so["m"] * so["c"] ** 2))
+        cx.set(f"p1.data.{link}.solid_rel", so["I"] / sl["I"] - 1)
+    # eq. (35)'s denominator a f / b^2 with both inertias from eq. (32), and both from eq. (33)
+    th, sh = P1_TABLE["thigh"], P1_TABLE["shank"]
+    b2 = (sh["m"] * sh["c"] * th["L"]) ** 2
+    for eq in ("eq32", "eq33"):
+        I1, I2 = cx.values[f"p1.data.thigh.{eq}"] / 1e4, cx.values[f"p1.data.shank.{eq}"] / 1e4
+        cx.set(f"p1.data.c_ratio_{eq}", I2 * (I1 + sh["m"] * th["L"] ** 2) / b2)
+    for k in "af":
+        cx.set(f"p1.cone.{k}_rel", cx.values[f"p1.cone.solid.{k}"] / cx.values[f"p1.cone.slender.{k}"] - 1)
+    # the swing of each frustum leg, and of Table 1's leg with the rigid-body inertia Ixx + m c^2
+    steiner = {link: {"length": P1_TABLE[link]["L"], "segments": [
+        {"mass": P1_TABLE[link]["m"], "com": P1_TABLE[link]["c"], "inertia_com": P1_TABLE[link]["Ixx"]}]}
+        for link in ("thigh", "shank")}
+    c = cx.run("coeffs", cx.abs(cx.write_input("p1_table1_steiner.json", dict(
+        {"description": "Paper 1's Table 1 leg with each inertia the rigid-body Ixx + m c^2 (eq. 32 with Ixx for (Ixx + Iyy - Izz)/2)."},
+        **steiner))))
+    t1 = cx.run("coeffs", "problems/dantchev_table1.json")
+    for k in "af":
+        cx.set(f"p1.steiner.{k}_rel", c[k] / t1[k] - 1)
+    # the slow mode, and eq. (39)'s value, for every reading of the leg's data
+    for tag, shown in (("steiner", "docs/reproduction/jobs/p1_table1_steiner.json"),
+                       ("slender", "docs/reproduction/jobs/p1_cones_slender.json"),
+                       ("solid", "docs/reproduction/jobs/p1_cones_solid.json")):
+        modes = cx.run("modes", cx.abs(shown), "--gravity", "9.8")
+        cx.set(f"p1.data.omega.{tag}", modes["modes"][0]["omega"])
+        co = cx.run("coeffs", cx.abs(shown))
+        cx.set(f"p1.data.omega39.{tag}", math.sqrt(9.8 * co["e"] / (co["f"] + co["b"])))
+    for fig in ("fig3", "fig4"):
+        base = load(f"problems/dantchev_{fig}_swing.json")
+        runs = {}
+        for tag, limb in (("slender", p1_cone_limb("slender")), ("solid", p1_cone_limb("solid")), ("steiner", steiner)):
+            sc = {"description": f"Paper 1's {fig} start with the {tag} leg.", "limb": limb, "scenario": base["scenario"]}
+            runs[tag] = cx.run("simulate", cx.abs(cx.write_input(f"p1_{fig}_{tag}.json", sc)))
+        table = cx.run("simulate", f"problems/dantchev_{fig}_swing.json")
+        cx.set(f"p1.inertia.{fig}.cone_angle", max_angle_difference(runs["slender"], runs["solid"]))
+        cx.set(f"p1.inertia.{fig}.table_angle", max_angle_difference(table, runs["steiner"]))
+        cx.set(f"p1.inertia.{fig}.cone_half_slender", half_period_stats(
+            [s["t"] for s in runs["slender"]["samples"]], [s["hip"] for s in runs["slender"]["samples"]])[0])
+        cx.set(f"p1.inertia.{fig}.cone_half_solid", half_period_stats(
+            [s["t"] for s in runs["solid"]["samples"]], [s["hip"] for s in runs["solid"]["samples"]])[0])
 
 
 # ---------------------------------------------------------------- paper 2
@@ -294,6 +402,153 @@ def interpretation_jobs():
     ]
 
 
+TABLE2_ROWS = {"kin": [3.56, 3.50, 0.30, 0.10, 1.78, 1.28, 0.15, 0.15],
+               "full": [6.50, 1.00, 0.25, 0.29, 3.00, 0.50, 0.15, 0.28]}
+TABLE2_HEADER = ("m1a", "l1a", "m1b", "l1b", "m2a", "l2a", "m2b", "l2b")
+
+
+def table2_orders(cx):
+    """Paper 2's Table 2 under every column order its header allows: each link's four printed
+    values assigned to that link's (ma, la, mb, lb) in any order, lb read as an offset or as an
+    absolute position, both positions on the link. Returns the best order per row."""
+    import itertools
+    ref = point_mass_coefficients(**SYS_H)
+    best = {}
+    for row, vals in TABLE2_ROWS.items():
+        keys = "abdefks" if row == "full" else "abdef"
+        tried, results = 0, []
+        for reading in ("offset", "absolute"):
+            for pt in itertools.permutations(range(4)):
+                for ps in itertools.permutations(range(4)):
+                    th = [vals[i] for i in pt]
+                    sh = [vals[4 + i] for i in ps]
+                    p = dict(m1a=th[0], l1a=th[1], m1b=th[2], l1b=th[3], l1=0.6,
+                             m2a=sh[0], l2a=sh[1], m2b=sh[2], l2b=sh[3], l2=0.5)
+                    if reading == "absolute":
+                        p["l1b"] -= p["l1a"]; p["l2b"] -= p["l2a"]
+                    if not (0 <= p["l1a"] and 0 <= p["l1b"] and p["l1a"] + p["l1b"] <= 0.6 + 1e-12 and
+                            0 <= p["l2a"] and 0 <= p["l2b"] and p["l2a"] + p["l2b"] <= 0.5 + 1e-12):
+                        continue
+                    tried += 1
+                    co = point_mass_coefficients(**p)
+                    err = max(abs(co[k] / ref[k] - 1) for k in keys)
+                    results.append((err, reading, pt, ps, p))
+        results.sort(key=lambda r: r[0])
+        # equal printed values (the kinematic row's two 0.15) make some orders the same leg
+        distinct, seen = [], set()
+        for r in results:
+            leg = tuple(round(r[4][k], 9) for k in sorted(r[4]))
+            if leg not in seen:
+                seen.add(leg); distinct.append(r)
+        results = distinct
+        cx.set(f"p2.t2order.{row}.tried", tried)
+        cx.set(f"p2.t2order.{row}.legs", len(results))
+        cx.set(f"p2.t2order.{row}.best_err", results[0][0])
+        cx.set(f"p2.t2order.{row}.second_err", results[1][0])
+        cx.set(f"p2.t2order.{row}.below5", sum(1 for r in results if r[0] < 0.05))
+        best[row] = results[0]
+    return best
+
+
+def table2_reordered(cx):
+    """The best order of each Table 2 row, checked by limbmatch: its coefficients, and the exact
+    solution the printed (rounded) values come from."""
+    best = table2_orders(cx)
+    cx.t2legs = {}
+    for row, (err, reading, pt, ps, p) in best.items():
+        # the order, as the header's position of each printed value: 1-based, thigh then shank
+        cx.set(f"p2.t2order.{row}.absolute", 1 if reading == "absolute" else 0)
+        limb = {"thigh": {"length": 0.6, "masses": [{"mass": p["m1a"], "position": p["l1a"]},
+                                                    {"mass": p["m1b"], "position": p["l1a"] + p["l1b"]}]},
+                "shank": {"length": 0.5, "masses": [{"mass": p["m2a"], "position": p["l2a"]},
+                                                    {"mass": p["m2b"], "position": p["l2a"] + p["l2b"]}]}}
+        shown = cx.write_input(f"p2_table2_{row}_reordered.json", dict(
+            {"description": f"Paper 2's Table 2 {row} row read as m1a m1b l1a l1b | m2a m2b l2a l2b (offsets)."}, **limb))
+        cx.t2legs[row] = limb
+        c = cx.run("coeffs", cx.abs(shown))
+        for k in "abdefks":
+            cx.set(f"p2.t2r.{row}.{k}", c[k])
+            cx.set(f"p2.t2r.{row}.{k}_rel", c[k] / point_mass_coefficients(**SYS_H)[k] - 1)
+        for var, v in p.items():
+            cx.set(f"p2.t2r.{row}.var.{var}", v)
+    # kinematic row: its positions on the 0.05 m grid, masses solved exactly ("masses")
+    kp = best["kin"][4]
+    j = load("problems/sys_h_kinematic.json")
+    fr = j["design"]["thigh"]["free"] + j["design"]["shank"]["free"]
+    for v, pos in zip(fr, (kp["l1a"], kp["l1b"], kp["l2a"], kp["l2b"])):
+        v["position" if "position" in v else "offset"] = [pos, pos]
+    j.update(description="Table 2's kinematic row, reordered: its four positions fixed, the masses solved exactly.",
+             refine={"enabled": False}, objectives=["min_mass"])
+    out = cx.run("search", cx.abs(cx.write_input("p2_table2_kin_solve.json", j)), "--force")
+    cx.set("p2.t2r.kin.solved.solutions", out["solutions"])
+    sv = out["sample"][0]["variables"]
+    for k in ("m1a", "m1b", "m2a", "m2b"):
+        cx.set(f"p2.t2r.kin.solved.{k}", sv[k])
+    # full row: its masses, positions solved exactly ("positions", both roots)
+    fp = best["full"][4]
+    j = load("problems/sys_h_full.json")
+    fr = j["design"]["thigh"]["free"] + j["design"]["shank"]["free"]
+    for v, m in zip(fr, (fp["m1a"], fp["m1b"], fp["m2a"], fp["m2b"])):
+        v["mass"] = [m, m]
+    j["search"].update(solve="positions", mass_step=0.5, sample=100)
+    j.update(description="Table 2's full row, reordered: its four masses fixed, the positions solved exactly.",
+             refine={"enabled": False}, objectives=["min_mass"])
+    out = cx.run("search", cx.abs(cx.write_input("p2_table2_full_solve.json", j)), "--force")
+    cx.set("p2.t2r.full.solved.solutions", out["solutions"])
+    near = min(out["sample"], key=lambda s: max(abs(s["variables"][k] - fp[k]) for k in ("l1a", "l1b", "l2a", "l2b")))
+    for k in ("l1a", "l1b", "l2a", "l2b"):
+        cx.set(f"p2.t2r.full.solved.{k}", near["variables"][k])
+
+
+def strict_link(sol):
+    """A solution with both link sums strictly inside their links (l1a + l1b < l1, l2a + l2b < l2)."""
+    return sol["positions"]["m1b"] < 0.6 - 1e-9 and sol["positions"]["m2b"] < 0.5 - 1e-9
+
+
+def count_readings(cx):
+    """Section 4's counts in both directions the search supports, closed and strict link sums."""
+    # grid positions, solve masses (the shipped jobs): every solution in the sample, then the strict filter
+    for level in ("kinematic", "full"):
+        j = load(f"problems/sys_h_{level}.json")
+        j["search"]["sample"] = 100000
+        j.update(refine={"enabled": False}, objectives=["min_mass"],
+                 description=f"limbmatch's shipped {level} job with every solution in the sample.")
+        out = cx.run("search", cx.abs(cx.write_input(f"p2_masses_{level}_all.json", j)), "--threads", "2", "--force")
+        assert len(out["sample"]) == out["solutions"]
+        kept = [x for x in out["sample"] if strict_link(x)]
+        cx.set(f"p2.cnt.masses.{level}.closed", out["solutions"])
+        cx.set(f"p2.cnt.masses.{level}.strict", len(kept))
+        if level == "full":
+            cx.set("p2.cnt.masses.full.strict_l2b", len({round(x["variables"]["l2b"], 9) for x in kept}))
+    # grid masses at the text's 0.05 step, solve positions (both roots); slow, so precomputed for --fast
+    names = ["p2.cnt.positions.kinematic.points", "p2.cnt.positions.kinematic.closed",
+             "p2.cnt.positions.kinematic.degenerate", "p2.cnt.positions.full.points",
+             "p2.cnt.positions.full.closed", "p2.cnt.positions.full.strict",
+             "p2.cnt.positions.full.l2b", "p2.cnt.positions.full.strict_l2b"]
+    jobs = {}
+    for level in ("kinematic", "full"):
+        j = load(f"problems/sys_h_{level}.json")
+        j["search"].update(solve="positions", mass_step=0.05, sample=100000 if level == "full" else 1)
+        j.update(refine={"enabled": False}, objectives=["min_mass"],
+                 description=f"Sys H {level}, masses on a 0.05 kg grid, positions solved exactly (both roots).")
+        jobs[level] = cx.write_input(f"p2_positions_{level}.json", j)
+    if cx.fast:
+        cx.precompute(names)
+        return
+    r = cx.count(cx.abs(jobs["kinematic"]))
+    cx.set("p2.cnt.positions.kinematic.points", r["points"])
+    cx.set("p2.cnt.positions.kinematic.closed", r["solutions"])
+    cx.set("p2.cnt.positions.kinematic.degenerate", r["degenerate"])
+    out = cx.run("search", cx.abs(jobs["full"]), "--threads", "2", "--force")
+    assert len(out["sample"]) == out["solutions"]
+    kept = [x for x in out["sample"] if strict_link(x)]
+    cx.set("p2.cnt.positions.full.points", out["points"])
+    cx.set("p2.cnt.positions.full.closed", out["solutions"])
+    cx.set("p2.cnt.positions.full.strict", len(kept))
+    cx.set("p2.cnt.positions.full.l2b", len({round(x["variables"]["l2b"], 9) for x in out["sample"]}))
+    cx.set("p2.cnt.positions.full.strict_l2b", len({round(x["variables"]["l2b"], 9) for x in kept}))
+
+
 def paper2(cx):
     c = cx.run("coeffs", "problems/sys_h.json")
     for k in "abdefhks":
@@ -311,6 +566,8 @@ def paper2(cx):
     cx.set("p2.kin.max_mass", best["max_mass"]["design"]["total_mass"])
     cx.set("p2.kin.min_ratio", best["min_ratio"]["design"]["mass_ratio"])
     cx.set("p2.kin.min_ratio_pct", 100 * (1 - best["min_ratio"]["design"]["mass_ratio"] / ratio_h))
+    # the same against Sys H's ratio 15/7 rounded to 2.14
+    cx.set("p2.kin.min_ratio_pct_214", 100 * (1 - best["min_ratio"]["design"]["mass_ratio"] / 2.14))
     cx.set("p2.kin.max_ratio", best["max_ratio"]["design"]["mass_ratio"])
     refined = {}
     for r in kin["refine"]:
@@ -411,7 +668,8 @@ def equivalence_sims(cx, kin, full):
         cx.set(f"p2.design.{tag}.mass", d["total_mass"])
     limbs = {"sysh": load("problems/sys_h.json"),
              "kin": limb_from_design(kd["variables"], kd["positions"]),
-             "full": limb_from_design(fd["variables"], fd["positions"])}
+             "full": limb_from_design(fd["variables"], fd["positions"]),
+             "t2kin": cx.t2legs["kin"], "t2full": cx.t2legs["full"]}
     limbs["sysh"].pop("description", None)
     base = load("problems/sys_h_swing.json")["scenario"]
     scen = {
@@ -436,7 +694,7 @@ def equivalence_sims(cx, kin, full):
         peak_k = max(math.hypot(*s["knee_force"]) for s in ref["samples"])
         cx.set(f"p2.sim.{sk}.peak_hip", peak_h)
         cx.set(f"p2.sim.{sk}.peak_knee", peak_k)
-        for lk in ("kin", "full"):
+        for lk in ("kin", "full", "t2kin", "t2full"):
             r = runs[lk]
             same_events = [e["kind"] for e in r["events"]] == kinds and r["status"] == ref["status"]
             cx.set(f"p2.sim.{sk}.{lk}.same_events", 1 if same_events else 0)
@@ -534,7 +792,10 @@ def main():
     args.out = os.path.abspath(args.out)
     cx = Context(args)
     series = paper1(cx)
+    paper1_data(cx)
     kin, full = paper2(cx)
+    table2_reordered(cx)
+    count_readings(cx)
     traces = equivalence_sims(cx, kin, full)
     with open(os.path.join(HERE, "template.md")) as f:
         doc = render(f.read(), cx.values, set(cx.skipped))
