@@ -271,8 +271,9 @@ def max_angle_difference(a, b):
                    abs(a["samples"][i]["shank"] - b["samples"][i]["shank"])) for i in range(n))
 
 
-def paper1_data(cx):
-    """Table 1 against the frustum it says it models, and eqs. (32), (33) against each other."""
+def paper1_data(cx, series):
+    """Table 1 against the frustum it says it models, and eqs. (32), (33) against each other;
+    series: paper1's Fig. 3 and Fig. 4 samples of Table 1's leg."""
     props = {}
     for model in ("slender", "solid"):
         shown = cx.write_input(f"p1_cones_{model}.json", dict(
@@ -325,19 +326,28 @@ def paper1_data(cx):
         cx.set(f"p1.data.omega.{tag}", modes["modes"][0]["omega"])
         co = cx.run("coeffs", cx.abs(shown))
         cx.set(f"p1.data.omega39.{tag}", math.sqrt(9.8 * co["e"] / (co["f"] + co["b"])))
+    # six 20 s runs: precomputed for --fast
+    slow = [f"p1.inertia.{fig}.{k}" for fig in ("fig3", "fig4")
+            for k in ("cone_angle", "table_angle", "cone_half_slender", "cone_half_solid")]
     for fig in ("fig3", "fig4"):
         base = load(f"problems/dantchev_{fig}_swing.json")
         runs = {}
         for tag, limb in (("slender", p1_cone_limb("slender")), ("solid", p1_cone_limb("solid")), ("steiner", steiner)):
             sc = {"description": f"Paper 1's {fig} start with the {tag} leg.", "limb": limb, "scenario": base["scenario"]}
-            runs[tag] = cx.run("simulate", cx.abs(cx.write_input(f"p1_{fig}_{tag}.json", sc)))
-        table = cx.run("simulate", f"problems/dantchev_{fig}_swing.json")
+            shown = cx.write_input(f"p1_{fig}_{tag}.json", sc)
+            if not cx.fast:
+                runs[tag] = cx.run("simulate", cx.abs(shown))
+        if cx.fast:
+            continue
+        table = {"samples": series[fig]}
         cx.set(f"p1.inertia.{fig}.cone_angle", max_angle_difference(runs["slender"], runs["solid"]))
         cx.set(f"p1.inertia.{fig}.table_angle", max_angle_difference(table, runs["steiner"]))
         cx.set(f"p1.inertia.{fig}.cone_half_slender", half_period_stats(
             [s["t"] for s in runs["slender"]["samples"]], [s["hip"] for s in runs["slender"]["samples"]])[0])
         cx.set(f"p1.inertia.{fig}.cone_half_solid", half_period_stats(
             [s["t"] for s in runs["solid"]["samples"]], [s["hip"] for s in runs["solid"]["samples"]])[0])
+    if cx.fast:
+        cx.precompute(slow)
 
 
 # ---------------------------------------------------------------- paper 2
@@ -792,7 +802,7 @@ def main():
     args.out = os.path.abspath(args.out)
     cx = Context(args)
     series = paper1(cx)
-    paper1_data(cx)
+    paper1_data(cx, series)
     kin, full = paper2(cx)
     table2_reordered(cx)
     count_readings(cx)
