@@ -528,6 +528,11 @@ def count_readings(cx):
         kept = [x for x in out["sample"] if strict_link(x)]
         cx.set(f"p2.cnt.masses.{level}.closed", out["solutions"])
         cx.set(f"p2.cnt.masses.{level}.strict", len(kept))
+        if level == "kinematic":
+            # Table 2's kinematic row (reordered) among them, strict link sums kept
+            t2 = (0.30, 0.40, 0.15, 0.30)
+            cx.set("p2.t2r.kin.in_grid", 1 if any(all(abs(x["positions"][k] - v) < 1e-9 for k, v in zip(
+                ("m1a", "m1b", "m2a", "m2b"), t2)) for x in kept) else 0)
         if level == "full":
             cx.set("p2.cnt.masses.full.strict_l2b", len({round(x["variables"]["l2b"], 9) for x in kept}))
     # grid masses at the text's 0.05 step, solve positions (both roots); slow, so precomputed for --fast
