@@ -510,6 +510,48 @@ def table2_reordered(cx):
         cx.set(f"p2.t2r.full.solved.{k}", near["variables"][k])
 
 
+def count_positions_kinematic(strict, step=0.05):
+    """The solve-positions kinematic count of the Sys H job, redone here so that the link sums
+    can be strict (limbmatch's search closes them): masses on the grid, each link's two
+    positions from its first and second moment (both roots, as limbmatch's
+    solve_positions), within the job's bounds to limbmatch's 1e-9 L tie. Closed, it must give
+    limbmatch_reproduce_count's count."""
+    tie = 1e-9
+
+    def grid(lo, hi):
+        return [lo + i * step for i in range(int(math.floor((hi - lo) / step + 1e-9)) + 1)]
+
+    def roots(m0, m1, S, J, L, first_hi, offset_hi):
+        M = m0 + m1
+        d2 = (J - S * S / M) * M / (m0 * m1)   # squared separation of the two masses
+        if -tie * L * L < d2 < 0:
+            d2 = 0.0
+        if d2 < 0:
+            return 0
+        sep, centre, t, n = math.sqrt(d2), S / M, tie * L, 0
+        for dl in ((sep, -sep) if sep > 0 else (0.0,)):
+            r0, r1 = centre - m1 / M * dl, centre + m0 / M * dl
+            if -t <= r0 <= first_hi + t and -t <= r1 - r0 <= offset_hi + t and -t <= r1 <= L + t \
+                    and not (strict and r1 >= L - t):
+                n += 1
+        return n
+
+    c = point_mass_coefficients(**SYS_H)
+    shank = {}   # shank mass -> number of shank solutions with it
+    for m2a in grid(0, 4.0):
+        for m2b in grid(0, 3.0):
+            if m2a and m2b:   # a zero mass with solved positions is degenerate (skipped)
+                n = roots(m2a, m2b, c["d"], c["a"], 0.5, 0.2, 0.4)
+                if n:
+                    shank[m2a + m2b] = shank.get(m2a + m2b, 0) + n
+    thigh = [(m1a, m1b) for m1a in grid(0, 8.0) for m1b in grid(0, 7.0) if m1a and m1b]
+    total = 0
+    for m2, mult in shank.items():
+        S, J = c["e"] - m2 * 0.6, c["f"] - m2 * 0.36
+        total += mult * sum(roots(m1a, m1b, S, J, 0.6, 0.4, 0.4) for m1a, m1b in thigh)
+    return total
+
+
 def strict_link(sol):
     """A solution with both link sums strictly inside their links (l1a + l1b < l1, l2a + l2b < l2)."""
     return sol["positions"]["m1b"] < 0.6 - 1e-9 and sol["positions"]["m2b"] < 0.5 - 1e-9
@@ -537,6 +579,7 @@ def count_readings(cx):
             cx.set("p2.cnt.masses.full.strict_l2b", len({round(x["variables"]["l2b"], 9) for x in kept}))
     # grid masses at the text's 0.05 step, solve positions (both roots); slow, so precomputed for --fast
     names = ["p2.cnt.positions.kinematic.points", "p2.cnt.positions.kinematic.closed",
+             "p2.cnt.positions.kinematic.python_closed", "p2.cnt.positions.kinematic.strict",
              "p2.cnt.positions.kinematic.degenerate", "p2.cnt.positions.full.points",
              "p2.cnt.positions.full.closed", "p2.cnt.positions.full.strict",
              "p2.cnt.positions.full.l2b", "p2.cnt.positions.full.strict_l2b"]
@@ -554,6 +597,11 @@ def count_readings(cx):
     cx.set("p2.cnt.positions.kinematic.points", r["points"])
     cx.set("p2.cnt.positions.kinematic.closed", r["solutions"])
     cx.set("p2.cnt.positions.kinematic.degenerate", r["degenerate"])
+    closed = count_positions_kinematic(False)
+    if closed != r["solutions"]:
+        sys.exit(f"reproduce: the generator's solve-positions count {closed} is not limbmatch's {r['solutions']}")
+    cx.set("p2.cnt.positions.kinematic.python_closed", closed)
+    cx.set("p2.cnt.positions.kinematic.strict", count_positions_kinematic(True))
     out = cx.run("search", cx.abs(jobs["full"]), "--threads", "2", "--force")
     assert len(out["sample"]) == out["solutions"]
     kept = [x for x in out["sample"] if strict_link(x)]
