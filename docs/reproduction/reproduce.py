@@ -692,6 +692,10 @@ def paper2(cx):
             if level == "full":
                 vals = sorted({round(s["variables"]["l2b"], 9) for s in out["sample"]})
                 cx.set(name + ".l2b_values", len(vals))
+                assert len(out["sample"]) == out["solutions"]
+                kept = [x for x in out["sample"] if strict_link(x)]
+                cx.set(name + ".strict", len(kept))
+                cx.set(name + ".strict_l2b", len({round(x["variables"]["l2b"], 9) for x in kept}))
 
     # the 1 mm grid, counted without enumeration
     for level, src in (("kinematic", "problems/sys_h_kinematic.json"), ("full", "problems/sys_h_full.json")):
