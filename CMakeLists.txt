@@ -21,6 +21,7 @@ option(LIMBMATCH_ENABLE_WARNINGS "Compile limbmatch's code with -Wall -Wextra -W
        ${PROJECT_IS_TOP_LEVEL})
 option(LIMBMATCH_INSTALL "Install the library, headers, program and CMake package"
        ${PROJECT_IS_TOP_LEVEL})
+option(LIMBMATCH_PYTHON "Build the Python module limbmatch (pybind11; skipped when not found)" ON)
 option(LIMBMATCH_WITH_IPOPT
        "Build the Ipopt refinement backend (a module loaded on first use; needs pkg-config ipopt)" ON)
 
@@ -84,6 +85,9 @@ include(cmake/layers.cmake)
 add_subdirectory(src)
 if(LIMBMATCH_INSTALL)
   include(cmake/install.cmake)
+endif()
+if(LIMBMATCH_PYTHON)
+  include(cmake/python.cmake)
 endif()
 
 # The count helper of docs/reproduction/ (its test needs it too).

@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev libboost-dev libcli11-dev libcpp-httplib-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-jsonschema
+  pybind11-dev python3-dev python3-pytest python3-pandas
 )
 
 missing=()

@@ -31,6 +31,9 @@ target_link_libraries(serve_test PRIVATE PkgConfig::HTTPLIB)
 if(LIMBMATCH_INSTALL)
   include(${CMAKE_CURRENT_LIST_DIR}/package.cmake)
 endif()
+if(LIMBMATCH_HAVE_PYTHON)
+  include(${CMAKE_CURRENT_LIST_DIR}/python.cmake)
+endif()
 
 # The layers' include paths: a layer sees the layers below it and no other.
 foreach(probe right_way wrong_way)

@@ -30,7 +30,8 @@ PY = "/usr/bin/python3"
 JOBS = HERE / "jobs"
 
 WANTED_TARGETS = ["limbmatch", "dynamics_bench", "refine_bench", "simulate_bench",
-                  "enumerate_bench", "swing_scaling_bench", "search_scaling_bench"]
+                  "enumerate_bench", "swing_scaling_bench", "search_scaling_bench",
+                  "_limbmatch"]  # the Python module (python_bench.py)
 
 # Answer checks (each tolerance with its reason).
 # Final swing state against the tight (1e-13) reference, every component: a
@@ -779,6 +780,33 @@ def report_md(info, res, rounds_n, reps, plot_files):
             L.append(f"![{p.stem}](plots/{p.name})")
         L.append("")
 
+    py = res.get("python")
+    if py:
+        L.append("\n## Python (python_bench.py: Sys H swing, body path)\n")
+        L.append("| measure | swings/s | ÷ process per swing | ÷ C++ swing (1 thread) | target | |")
+        L.append("|---|---|---|---|---|---|")
+        sp, ra = py["swings_per_s"], py["ratios"]
+        L.append(f"| C++ swing, simulate_bench BM_SysHSwing/bodies, 1 thread | "
+                 f"{fmt_r(sp['cpp'], '/s')} | | | | |")
+        L.append(f"| `limbmatch simulate FILE`, a process per swing | {fmt_r(sp['process'], '/s')} "
+                 "| | | | |")
+        for key, label in (("simulate_loop", "simulate() in a loop"),
+                           ("simulate_many_threads1", "simulate_many(), 1 thread"),
+                           ("simulate_many_threads2", "simulate_many(), 2 threads"),
+                           ("simulate_many_threads2_samples",
+                            "simulate_many(), 2 threads, every result's samples as numpy")):
+            target, ok = "", None
+            if key == "simulate_many_threads2":
+                twice = ra["simulate_many_threads2_vs_cpp_threads2"]
+                target = (f"≥ 100× process; ≥ ½ C++ on 2 threads (÷ twice the C++ rate: "
+                          f"{fmt_r(twice)})")
+                ok = [("process", ra[f"{key}_vs_process"]["median"] >= 100),
+                      ("C++", twice["median"] >= 0.5)]
+            L.append(f"| {label} | {fmt_r(sp[key], '/s')} | {fmt_r(ra[key + '_vs_process'])} | "
+                     f"{fmt_r(ra[key + '_vs_cpp'])} | {target} | "
+                     f"{'' if ok is None else verdict(ok)} |")
+        L.append("")
+
     L.append("\n## Answer checks (the comparators do the same work)\n")
     L.append("| check | result | detail |")
     L.append("|---|---|---|")
@@ -799,6 +827,7 @@ def report_md(info, res, rounds_n, reps, plot_files):
 def render_only(out_dir):
     doc = json.loads((out_dir / "results.json").read_text())
     res = {k: doc[k] for k in ("figures", "checks", "scaling", "memory", "end_to_end", "micro")}
+    res["python"] = doc.get("python")
     # JSON turned the thread-count keys into strings
     res["scaling"] = {case: {int(th): rows for th, rows in v.items()}
                       for case, v in (res["scaling"] or {}).items()}
@@ -864,17 +893,27 @@ def main():
         log("service:", json.dumps(service))
     except Exception as e:  # an older build without `limbmatch serve`
         log(f"service: {e}")
+    # Swings per second from Python against the process path: python_bench.py.
+    python = None
+    if "_limbmatch" in present:
+        try:
+            python = python_json([HERE / "python_bench.py", "--build-dir", args.build_dir,
+                                  "--rounds", str(args.rounds)], timeout=1800)
+            log("python:", json.dumps(python["swings_per_s"]))
+        except Exception as e:
+            log(f"python: {e}")
     info["load_average_end"] = os.getloadavg()
     info["harness_seconds"] = time.perf_counter() - t_start
 
     res = analyse(micro_docs, rounds, memory, e2e, brute, tight_py)
     res["micro"] = summarise_micro(micro_docs)
+    res["python"] = python
     plot_files = plots(res, out_dir / "plots")
     doc = {"machine": info, "repetitions": args.repetitions, "rounds": args.rounds,
            "targets_built": present, "figures": res["figures"], "checks": res["checks"],
            "scaling": res.get("scaling"), "memory": res["memory"], "end_to_end": res["end_to_end"],
            "micro": res["micro"], "paired_rounds": rounds, "tight_reference": tight_py,
-           "brute_force_1mm": brute, "service": service, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
+           "brute_force_1mm": brute, "service": service, "python": python, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "results.json").write_text(json.dumps(doc, indent=1, default=str) + "\n")
     (out_dir / "results.md").write_text(report_md(info, res, args.rounds, args.repetitions, plot_files))

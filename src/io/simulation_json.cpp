@@ -32,19 +32,23 @@ SimulationFile parse_simulation(const Json& doc, Diagnostics& diag) {
     file.scenario = parse_scenario(*s, "scenario", diag);
   r.finish();
   if (!diag.empty()) return file;
-  // The foot must start clear of every surface.
-  const Scenario& sc = file.scenario;
-  const SwingModel geometry = swing_model(file.limb, sc.gravity);
+  check_foot_clearance(file.limb, file.scenario, "scenario", diag);
+  return file;
+}
+
+void check_foot_clearance(const Limb& limb, const Scenario& sc, const std::string& scenario_path,
+                          Diagnostics& diag) {
+  const SwingModel geometry = swing_model(limb, sc.gravity);
   const SwingState s0 = initial_state(sc.initial);
   const Vec2 foot = foot_position(geometry, {s0.theta1, s0.phi});
+  const std::string surfaces = join_path(scenario_path, "surfaces");
   for (std::size_t i = 0; i < sc.surfaces.size(); ++i) {
     const double gap = surface_gap(sc.surfaces[i], foot);
     if (gap < 0.0)
-      diag.add(index_path("scenario.surfaces", i),
+      diag.add(index_path(surfaces, i),
                "the foot starts inside this surface, at (" + format_number(foot.x()) + ", " +
                    format_number(foot.y()) + ") m, " + format_number(-gap) + " m deep");
   }
-  return file;
 }
 
 SimulationFile load_simulation_file(const std::string& filename) {

@@ -27,6 +27,11 @@ struct SimulationFile {
 
 // Reads a simulation document; every problem goes to `diag`.
 SimulationFile parse_simulation(const Json& doc, Diagnostics& diag);
+// The foot must start clear of every surface: a problem at
+// `<scenario_path>.surfaces[i]` for each it starts inside. For a valid limb
+// and scenario; parse_simulation calls it once both read without problems.
+void check_foot_clearance(const Limb& limb, const Scenario& sc, const std::string& scenario_path,
+                          Diagnostics& diag);
 // Reads a simulation file; throws InputError naming the file and every problem.
 SimulationFile load_simulation_file(const std::string& filename);
 
