@@ -33,5 +33,7 @@ class CMakeBuild(build_ext):
         subprocess.run(["cmake", "--install", str(build), "--component", "python"], check=True)
 
 
+# build-python/, not build/: that is the CMake tree of README "Building by hand".
 setup(ext_modules=[Extension("limbmatch._limbmatch", sources=[])],
-      cmdclass={"build_ext": CMakeBuild})
+      cmdclass={"build_ext": CMakeBuild},
+      options={"build": {"build_base": "build-python"}})

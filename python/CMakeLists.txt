@@ -8,7 +8,9 @@ set(LIMBMATCH_PYTHON_INSTALL_DIR
     ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages
     CACHE PATH "Where the python component installs the package (relative: below the prefix)")
 
-pybind11_add_module(_limbmatch bindings/module.cpp bindings/json_convert.cpp)
+# NO_EXTRAS: no link-time optimisation (the library it links is built without)
+# and no stripping.
+pybind11_add_module(_limbmatch NO_EXTRAS bindings/module.cpp bindings/json_convert.cpp)
 target_link_libraries(_limbmatch PRIVATE limbmatch::limbmatch TBB::tbb)
 target_compile_options(_limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 set_target_properties(_limbmatch PROPERTIES

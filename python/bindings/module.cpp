@@ -249,7 +249,7 @@ std::vector<Simulation> simulate_batch(py::handle limbs, py::handle scenarios, l
                                        const std::string& path) {
   const DynamicsPath dp = read_path(path, "simulate_many");
   std::vector<InputProblem> problems;
-  if (threads < 0)
+  if (threads < 0 || threads > 1'000'000)
     problems.push_back({"threads", "must be a whole number >= 0 (0 = all cores); got " +
                                        std::to_string(threads)});
   // The JSON of each input, converted while the GIL is held.
