@@ -3,6 +3,8 @@ GIL released during long calls; Ctrl-C and progress callbacks."""
 
 import _thread
 import copy
+import os
+import signal
 import threading
 import time
 
@@ -123,12 +125,13 @@ def test_keyboard_interrupt_cancels_a_batch():
                              threads=1) < 2.0
 
 
-def test_keyboard_interrupt_cancels_a_search():
+def test_sigint_cancels_a_search():
+    """A real SIGINT to the process, as Ctrl-C in a terminal sends it."""
     job = problem("sys_h_kinematic.json")
     job["search"]["position_step"] = 0.002  # minutes of search
     job["search"]["max_points"] = 1e18
     started = threading.Event()
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     start = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
