@@ -10,7 +10,8 @@ set(LIMBMATCH_PYTHON_INSTALL_DIR
 
 # NO_EXTRAS: no link-time optimisation (the library it links is built without)
 # and no stripping.
-pybind11_add_module(_limbmatch NO_EXTRAS bindings/module.cpp bindings/json_convert.cpp)
+pybind11_add_module(_limbmatch NO_EXTRAS bindings/module.cpp bindings/json_convert.cpp
+                    bindings/interruptible.cpp)
 target_link_libraries(_limbmatch PRIVATE limbmatch::limbmatch TBB::tbb)
 target_compile_options(_limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 set_target_properties(_limbmatch PROPERTIES

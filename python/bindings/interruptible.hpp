@@ -1,10 +1,18 @@
-// Long calls from Python: the work runs on a thread of its own with the GIL
-// released, while the calling thread waits and, every 20 ms, takes the GIL
-// to let Python handle pending signals (PyErr_CheckSignals, which only acts
-// on the main thread). When a handler raises (Ctrl-C: KeyboardInterrupt) the
-// work's cancellation token is requested, the work stops at its next check
-// (within 0.1 s of work, core/cancellation.hpp), and the exception goes on
-// to the caller. Other Python threads run meanwhile.
+// Calls from Python that may run long, with the GIL released and Ctrl-C
+// stopping them through the work's cancellation token (the work stops at its
+// next check, within 0.1 s of work: core/cancellation.hpp).
+//
+// call_interruptible (batches, design jobs): the work runs on a thread of
+// its own, while the calling thread waits and, every 20 ms, takes the GIL to
+// let Python handle pending signals (PyErr_CheckSignals, which only acts on
+// the main thread). When a handler raises (Ctrl-C: KeyboardInterrupt) the
+// token is requested and the exception goes on to the caller.
+//
+// call_here (one swing, often tens of microseconds: starting a thread would
+// cost as much): the work runs on the calling thread; on the main thread a
+// SIGINT handler chained in front of Python's requests the token as well
+// for the call's duration, and Python's own handler then raises
+// KeyboardInterrupt as the call returns.
 #pragma once
 
 #include <chrono>
@@ -20,6 +28,38 @@
 #include "limbmatch/core/cancellation.hpp"
 
 namespace limbmatch::python {
+
+// Chains a SIGINT handler that requests `token` in front of the one
+// installed (Python's), on the main thread only; elsewhere, or when SIGINT
+// has no handler function, it does nothing.
+class SigintScope {
+ public:
+  explicit SigintScope(Cancellation& token);
+  ~SigintScope();
+  SigintScope(const SigintScope&) = delete;
+  SigintScope& operator=(const SigintScope&) = delete;
+
+ private:
+  bool installed_ = false;
+};
+
+// Records the interpreter's main thread (at import).
+void note_main_thread();
+
+// Runs `work()` on this thread with the GIL released (see above); raises
+// KeyboardInterrupt (or what Python's handler raises) when SIGINT came.
+// Call with the GIL held.
+template <class Work>
+auto call_here(Cancellation& token, Work&& work) -> decltype(work()) {
+  std::optional<decltype(work())> result;
+  {
+    const SigintScope sigint(token);
+    pybind11::gil_scoped_release release;
+    result.emplace(work());
+  }
+  if (token.requested() && PyErr_CheckSignals() != 0) throw pybind11::error_already_set();
+  return std::move(*result);
+}
 
 // Runs `work()` (which must not touch Python objects without taking the
 // GIL) and returns its result; rethrows what it throws, or the exception a

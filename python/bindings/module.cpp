@@ -239,8 +239,8 @@ Simulation simulate_one(py::handle limb, py::handle scenario, const std::string&
   SimulationFile input = parse_simulation(doc, diag);
   diag.throw_if_any("simulate");
   Cancellation token;
-  SimResult result = call_interruptible(
-      token, [&] { return simulate(input.limb, input.scenario, dp, &token); });
+  SimResult result =
+      call_here(token, [&] { return simulate(input.limb, input.scenario, dp, &token); });
   return wrap(std::move(result), std::make_shared<const Scenario>(std::move(input.scenario)),
               dp);
 }
@@ -337,7 +337,8 @@ std::vector<Simulation> simulate_batch(py::handle limbs, py::handle scenarios, l
       });
     });
     std::vector<std::shared_ptr<const Scenario>> kept;
-    for (Scenario& sc : scenarios_read) kept.push_back(std::make_shared<const Scenario>(std::move(sc)));
+    for (Scenario& sc : scenarios_read)
+      kept.push_back(std::make_shared<const Scenario>(std::move(sc)));
     return std::make_pair(std::move(out), std::move(kept));
   });
   std::vector<Simulation> wrapped;
@@ -399,6 +400,7 @@ PYBIND11_MODULE(_limbmatch, m) {
   using namespace limbmatch::python;
   m.doc() = "limbmatch's library: coefficients, modes, swings and design jobs (see limbmatch).";
   m.attr("__version__") = LIMBMATCH_VERSION;
+  note_main_thread();
 
   g_input_error = PyErr_NewExceptionWithDoc(
       "limbmatch.InputError",
@@ -421,7 +423,7 @@ PYBIND11_MODULE(_limbmatch, m) {
       .def_property_readonly(
           "status", [](const Simulation& s) { return std::string(to_string(s.result->status)); },
           "How the swing ended: completed, first_contact, event_count, event_cap, "
-          "resting_contact, step_failure, step_budget or invalid_initial_state.")
+          "resting_contact, step_failure, step_budget, invalid_initial_state or cancelled.")
       .def_property_readonly(
           "message", [](const Simulation& s) { return s.result->message; },
           "Why it ended, in words ('' when it completed).")
@@ -492,7 +494,9 @@ PYBIND11_MODULE(_limbmatch, m) {
         "Simulates one hybrid swing (knee lock, foot contacts), as `limbmatch simulate` does "
         "for {'limb': limb, 'scenario': scenario}.\n\npath: 'bodies' (default) or "
         "'coefficients'. Returns a SimulationResult. Raises InputError (paths 'limb...', "
-        "'scenario...'); Ctrl-C raises KeyboardInterrupt.");
+        "'scenario...'). Runs on the calling thread with the GIL released; SIGINT (Ctrl-C) "
+        "stops it and raises what Python's handler raises (KeyboardInterrupt), or, under a "
+        "handler that does not raise, returns the swing so far with status 'cancelled'.");
   m.def("simulate_many", &simulate_batch, py::arg("limbs"), py::arg("scenarios"),
         py::arg("threads") = 0, py::arg("path") = "bodies",
         "Simulates a batch of swings in parallel with the GIL released: limbs a list of limb "

@@ -22,7 +22,7 @@ class SimulationResult:
 
     @property
     def status(self) -> str:
-        """How the swing ended: completed, first_contact, event_count, event_cap, ..."""
+        """How the swing ended: completed, first_contact, ..., step_budget or cancelled."""
     @property
     def message(self) -> str:
         """Why it ended, in words."""

@@ -99,10 +99,15 @@ def test_gil_released_during_a_long_call():
     assert len(during) >= 10, (len(during), end - start)
 
 
-def interrupted_after(seconds, call, *args, **kwargs):
-    """Ctrl-C (as the interpreter sees it) `seconds` into the call: returns how
-    long the call took to raise KeyboardInterrupt."""
-    timer = threading.Timer(seconds, _thread.interrupt_main)
+def sigint():
+    """Ctrl-C in a terminal: SIGINT to the process."""
+    os.kill(os.getpid(), signal.SIGINT)
+
+
+def interrupted_after(seconds, interrupt, call, *args, **kwargs):
+    """`interrupt()` `seconds` into the call: returns how long the call took to
+    raise KeyboardInterrupt."""
+    timer = threading.Timer(seconds, interrupt)
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
@@ -111,17 +116,38 @@ def interrupted_after(seconds, call, *args, **kwargs):
     return time.perf_counter() - start
 
 
-def test_keyboard_interrupt_cancels_a_swing():
+def test_sigint_cancels_a_swing():
     limb, scenario = long_swing()
-    assert interrupted_after(0.2, limbmatch.simulate, limb, scenario) < 2.0
-    # The module stays usable.
+    assert interrupted_after(0.2, sigint, limbmatch.simulate, limb, scenario) < 2.0
+    # The module stays usable, and Python's handler is back in place.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     doc = problem("sys_h_swing.json")
     assert limbmatch.simulate(doc["limb"], doc["scenario"]).status == "completed"
+    with pytest.raises(KeyboardInterrupt):
+        sigint()
+        time.sleep(1)
 
 
-def test_keyboard_interrupt_cancels_a_batch():
+def test_sigint_under_a_handler_that_does_not_raise_stops_the_swing():
     limb, scenario = long_swing()
-    assert interrupted_after(0.2, limbmatch.simulate_many, [limb] * 16, scenario,
+    scenario["duration"] = 4000.0
+    seen = []
+    previous = signal.signal(signal.SIGINT, lambda *a: seen.append(a))
+    try:
+        timer = threading.Timer(0.05, sigint)
+        timer.start()
+        result = limbmatch.simulate(limb, scenario)
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert seen  # Python's handler ran
+    assert result.status == "cancelled"  # and the swing was stopped there
+
+
+@pytest.mark.parametrize("interrupt", [sigint, _thread.interrupt_main])
+def test_keyboard_interrupt_cancels_a_batch(interrupt):
+    limb, scenario = long_swing()
+    assert interrupted_after(0.2, interrupt, limbmatch.simulate_many, [limb] * 16, scenario,
                              threads=1) < 2.0
 
 
