@@ -4,11 +4,18 @@
 // checked exactly as the command line checks the file; every document
 // returned is the one the command line prints, as Python values. Calls that
 // may run long release the GIL and stop on Ctrl-C (interruptible.hpp).
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -73,17 +80,68 @@ py::object written_document(Write&& write) {
 
 // ---- simulation results -----------------------------------------------------
 
+using Samples = std::span<const Sample>;
+
+// The samples of a batch's swings, in blocks of 8 MiB that each worker fills
+// in turn, backed by transparent huge pages where the kernel gives them: a
+// batch of thousands of swings then takes a few page faults rather than
+// eight a swing, which the kernel would take one at a time (its page tables
+// are shared by the workers). Lives as long as any result of the batch.
+class SampleStore {
+ public:
+  struct Cursor {
+    Sample* next = nullptr;
+    std::size_t left = 0;  // samples
+  };
+  SampleStore() = default;
+  SampleStore(const SampleStore&) = delete;
+  SampleStore& operator=(const SampleStore&) = delete;
+  ~SampleStore() {
+    for (void* block : blocks_) std::free(block);
+  }
+
+  // Copies `samples` into the worker's block (a new one when it is full).
+  Samples keep(const std::vector<Sample>& samples, Cursor& cursor) {
+    const std::size_t n = samples.size();
+    if (n > cursor.left) {
+      constexpr std::size_t huge_page = std::size_t{2} << 20;
+      const std::size_t bytes =
+          std::max(std::size_t{8} << 20, (n * sizeof(Sample) + huge_page - 1) / huge_page * huge_page);
+      void* block = std::aligned_alloc(huge_page, bytes);
+      if (block == nullptr) throw std::bad_alloc();
+      ::madvise(block, bytes, MADV_HUGEPAGE);  // a hint: without it, small pages
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        blocks_.push_back(block);
+      }
+      cursor = {static_cast<Sample*>(block), bytes / sizeof(Sample)};
+    }
+    Sample* out = cursor.next;
+    std::uninitialized_copy(samples.begin(), samples.end(), out);  // trivially destructible
+    cursor.next += n;
+    cursor.left -= n;
+    return {out, n};
+  }
+
+ private:
+  static_assert(std::is_trivially_destructible_v<Sample>);
+  std::mutex mutex_;
+  std::vector<void*> blocks_;
+};
+
 // One simulated swing as Python sees it: the C++ result, shared and never
 // changed, and the Python views of it made on first use.
 struct Simulation {
-  std::shared_ptr<const SimResult> result;
+  std::shared_ptr<const SimResult> result;  // a batch's: its samples are in `store`
+  std::shared_ptr<const SampleStore> store;
+  Samples samples_held;                     // in result->samples or in store
   std::shared_ptr<const Scenario> scenario;
   DynamicsPath path = DynamicsPath::bodies;
   py::object samples, events;  // caches (None until asked for)
 };
 
 template <class Get>
-py::array_t<double> column(const std::vector<Sample>& samples, Get get) {
+py::array_t<double> column(Samples samples, Get get) {
   py::array_t<double> a(static_cast<py::ssize_t>(samples.size()));
   double* p = a.mutable_data();
   for (const Sample& s : samples) *p++ = get(s);
@@ -91,7 +149,7 @@ py::array_t<double> column(const std::vector<Sample>& samples, Get get) {
 }
 
 template <class Get>
-py::array_t<double> pair_column(const std::vector<Sample>& samples, Get get) {
+py::array_t<double> pair_column(Samples samples, Get get) {
   py::array_t<double> a({static_cast<py::ssize_t>(samples.size()), py::ssize_t{2}});
   double* p = a.mutable_data();
   for (const Sample& s : samples) {
@@ -102,7 +160,7 @@ py::array_t<double> pair_column(const std::vector<Sample>& samples, Get get) {
   return a;
 }
 
-py::array_t<bool> locked_column(const std::vector<Sample>& samples) {
+py::array_t<bool> locked_column(Samples samples) {
   py::array_t<bool> a(static_cast<py::ssize_t>(samples.size()));
   bool* p = a.mutable_data();
   for (const Sample& s : samples) *p++ = s.locked;
@@ -111,7 +169,7 @@ py::array_t<bool> locked_column(const std::vector<Sample>& samples) {
 
 // The samples as the keys of the JSON document (sample_json), one array
 // each: (n,) for numbers, (n, 2) for the vectors, bool for locked.
-py::dict samples_dict(const std::vector<Sample>& s) {
+py::dict samples_dict(Samples s) {
   py::dict d;
   d["t"] = column(s, [](const Sample& x) { return x.t; });
   d["hip"] = column(s, [](const Sample& x) { return x.state.theta1; });
@@ -135,7 +193,7 @@ py::dict samples_dict(const std::vector<Sample>& s) {
 }
 
 // The columns of the CSV (`limbmatch simulate --csv`), in its order.
-py::object samples_frame(const std::vector<Sample>& s) {
+py::object samples_frame(Samples s) {
   const py::module_ pandas = py::module_::import("pandas");
   py::dict d;
   d["t"] = column(s, [](const Sample& x) { return x.t; });
@@ -163,9 +221,12 @@ py::object samples_frame(const std::vector<Sample>& s) {
   return pandas.attr("DataFrame")(d);
 }
 
-Simulation wrap(SimResult&& result, std::shared_ptr<const Scenario> scenario, DynamicsPath path) {
+Simulation wrap(SimResult&& result, std::shared_ptr<const Scenario> scenario, DynamicsPath path,
+                 std::shared_ptr<const SampleStore> store = nullptr, Samples in_store = {}) {
   Simulation out;
   out.result = std::make_shared<const SimResult>(std::move(result));
+  out.store = std::move(store);
+  out.samples_held = out.store ? in_store : Samples(out.result->samples);
   out.scenario = std::move(scenario);
   out.path = path;
   return out;
@@ -281,12 +342,14 @@ std::vector<Simulation> simulate_batch(py::handle limbs, py::handle scenarios, l
 
   const std::size_t n = limb_docs.size();
   Cancellation token;
+  const auto store = std::make_shared<SampleStore>();
   auto results = call_interruptible(token, [&] {
     tbb::task_arena arena(resolve_threads(static_cast<int>(threads)).used);
     std::vector<Limb> limbs_read(n);
     std::vector<Scenario> scenarios_read(scenario_docs.size());
     std::vector<std::vector<InputProblem>> found(n + scenario_docs.size());
     std::vector<SimResult> out(n);
+    std::vector<Samples> held(n);
     arena.execute([&] {
       // Read and checked in parallel, each input on its own, as parse_simulation does.
       tbb::parallel_for(std::size_t{0}, scenario_docs.size(), [&](std::size_t j) {
@@ -319,12 +382,13 @@ std::vector<Simulation> simulate_batch(py::handle limbs, py::handle scenarios, l
       if (cancelled(&token)) return;
       throw_if_any("simulate_many", all);
 
-      // The swings: one workspace and scratch result per worker; each result
-      // is copied to its own slot at its size (simulate() reserves room for
-      // max_events events, which a batch of thousands would hold on to).
+      // The swings: one workspace and scratch result per worker; each
+      // result is copied to its own slot at its size (simulate() reserves
+      // room for max_events events), its samples into the store.
       struct Worker {
         SimWorkspace workspace;
         SimResult scratch;
+        SampleStore::Cursor cursor;
       };
       tbb::enumerable_thread_specific<Worker> workers;
       tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
@@ -333,18 +397,22 @@ std::vector<Simulation> simulate_batch(py::handle limbs, py::handle scenarios, l
         const SwingSystem system = swing_system(limbs_read[i], sc.gravity, dp);
         Worker& w = workers.local();
         simulate(system, sc, w.workspace, w.scratch, &token);
-        out[i] = w.scratch;
+        held[i] = store->keep(w.scratch.samples, w.cursor);
+        std::vector<Sample> samples = std::move(w.scratch.samples);
+        out[i] = w.scratch;  // all but the samples
+        w.scratch.samples = std::move(samples);
       });
     });
     std::vector<std::shared_ptr<const Scenario>> kept;
     for (Scenario& sc : scenarios_read)
       kept.push_back(std::make_shared<const Scenario>(std::move(sc)));
-    return std::make_pair(std::move(out), std::move(kept));
+    return std::make_tuple(std::move(out), std::move(kept), std::move(held));
   });
+  auto& [out, kept, held] = results;
   std::vector<Simulation> wrapped;
   wrapped.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
-    wrapped.push_back(wrap(std::move(results.first[i]), results.second[shared ? 0 : i], dp));
+    wrapped.push_back(wrap(std::move(out[i]), kept[shared ? 0 : i], dp, store, held[i]));
   return wrapped;
 }
 
@@ -445,7 +513,7 @@ PYBIND11_MODULE(_limbmatch, m) {
       .def_property_readonly(
           "samples",
           [](Simulation& s) {
-            if (!s.samples) s.samples = samples_dict(s.result->samples);
+            if (!s.samples) s.samples = samples_dict(s.samples_held);
             return s.samples;
           },
           "The samples as read-only numpy arrays, keyed as in the JSON document: t, hip, "
@@ -465,20 +533,25 @@ PYBIND11_MODULE(_limbmatch, m) {
       .def(
           "to_dict",
           [](const Simulation& s) {
+            std::optional<SimResult> whole;  // a batch's result with its samples
+            if (s.store) {
+              whole.emplace(*s.result);
+              whole->samples.assign(s.samples_held.begin(), s.samples_held.end());
+            }
             return written_document([&](std::ostream& os) {
-              write_simulation_json(os, *s.result, *s.scenario, s.path, -1);
+              write_simulation_json(os, whole ? *whole : *s.result, *s.scenario, s.path, -1);
             });
           },
           "The whole result as the document `limbmatch simulate` prints (a dict).")
       .def(
-          "to_pandas", [](const Simulation& s) { return samples_frame(s.result->samples); },
+          "to_pandas", [](const Simulation& s) { return samples_frame(s.samples_held); },
           "The samples as a pandas.DataFrame with the columns of `limbmatch simulate --csv` "
           "(needs pandas).")
-      .def("__len__", [](const Simulation& s) { return s.result->samples.size(); },
+      .def("__len__", [](const Simulation& s) { return s.samples_held.size(); },
            "The number of samples.")
       .def("__repr__", [](const Simulation& s) {
         return "<limbmatch.SimulationResult status=" + std::string(to_string(s.result->status)) +
-               " samples=" + std::to_string(s.result->samples.size()) +
+               " samples=" + std::to_string(s.samples_held.size()) +
                " events=" + std::to_string(s.result->events.size()) + ">";
       });
 
