@@ -3,6 +3,7 @@ GIL released during long calls; Ctrl-C and progress callbacks."""
 
 import _thread
 import copy
+import gc
 import os
 import signal
 import threading
@@ -190,3 +191,20 @@ def test_progress_exception_stops_the_run():
 
     with pytest.raises(Stop):
         limbmatch.run(problem("sys_h_kinematic.json"), threads=2, progress=progress)
+
+
+def test_batch_of_swings_larger_than_a_store_block():
+    """60,001 samples a swing (9 MB, more than the store's 8 MiB blocks)."""
+    limb, scenario = long_swing()
+    scenario.update(duration=600.0, sample_interval=0.01)
+    limbs = perturbed_limbs(3)
+    batch = limbmatch.simulate_many(limbs, scenario, threads=2)
+    for limb, got in zip(limbs, batch):
+        assert len(got) == 60001
+        one = limbmatch.simulate(limb, scenario)
+        assert all(np.array_equal(got.samples[k], one.samples[k]) for k in one.samples)
+    last = limbmatch.simulate_many(limbs, scenario, threads=2)[2]
+    gc.collect()  # the other two results are gone; the store stays with this one
+    assert last.to_dict()["samples"][-1]["t"] == 600.0
+    assert len(last) == 60001
+
