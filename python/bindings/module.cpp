@@ -105,8 +105,8 @@ class SampleStore {
     const std::size_t n = samples.size();
     if (n > cursor.left) {
       constexpr std::size_t huge_page = std::size_t{2} << 20;
-      const std::size_t bytes =
-          std::max(std::size_t{8} << 20, (n * sizeof(Sample) + huge_page - 1) / huge_page * huge_page);
+      const std::size_t rounded = (n * sizeof(Sample) + huge_page - 1) / huge_page * huge_page;
+      const std::size_t bytes = std::max(std::size_t{8} << 20, rounded);
       void* block = std::aligned_alloc(huge_page, bytes);
       if (block == nullptr) throw std::bad_alloc();
       ::madvise(block, bytes, MADV_HUGEPAGE);  // a hint: without it, small pages

@@ -22,7 +22,8 @@ def cli(*args, check=True):
     """Runs the command line; returns the CompletedProcess (text)."""
     done = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
     if check and done.returncode != 0:
-        raise AssertionError(f"limbmatch {' '.join(map(str, args))}: {done.returncode}\n{done.stderr}")
+        command = " ".join(map(str, args))
+        raise AssertionError(f"limbmatch {command}: {done.returncode}\n{done.stderr}")
     return done
 
 
