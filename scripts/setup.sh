@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-jsonschema
   openapi-specification  # the OpenAPI 3.0 JSON Schema, to check schema/openapi.json
+  pybind11-dev python3-dev python3-pytest python3-pandas
 )
 
 missing=()
