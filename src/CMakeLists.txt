@@ -42,8 +42,35 @@ limbmatch_layer(io
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 
+# The Vega, Vega-Lite and vega-embed scripts that report.html inlines, from
+# report/node_modules (versions pinned by report/package-lock.json; `npm ci`
+# in report/, which scripts/setup.sh runs), compiled into the library so
+# that the program writes self-contained reports wherever it is installed.
+set(LIMBMATCH_REPORT_MODULES ${PROJECT_SOURCE_DIR}/report/node_modules CACHE PATH
+    "node_modules holding vega, vega-lite and vega-embed (npm ci in report/)")
+set(report_scripts "")
+foreach(entry vega=vega/build/vega.min.js vega_lite=vega-lite/build/vega-lite.min.js
+              vega_embed=vega-embed/build/vega-embed.min.js)
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(GET pair 1 file)
+  if(NOT EXISTS ${LIMBMATCH_REPORT_MODULES}/${file})
+    message(FATAL_ERROR "limbmatch: ${LIMBMATCH_REPORT_MODULES}/${file} is missing: run "
+                        "`npm ci --prefix ${PROJECT_SOURCE_DIR}/report` (scripts/setup.sh does)")
+  endif()
+  list(APPEND report_script_files ${LIMBMATCH_REPORT_MODULES}/${file})
+  string(APPEND report_scripts "${name}=${LIMBMATCH_REPORT_MODULES}/${file}|")
+endforeach()
+set(report_scripts_source ${CMAKE_CURRENT_BINARY_DIR}/generated/report_scripts.cpp)
+add_custom_command(
+  OUTPUT ${report_scripts_source}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${report_scripts_source} -DSCRIPTS=${report_scripts}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_scripts.cmake
+  DEPENDS ${report_script_files} ${PROJECT_SOURCE_DIR}/cmake/embed_scripts.cmake
+  COMMENT "Embedding the report's Vega-Lite scripts" VERBATIM)
+
 limbmatch_layer(app
-  SOURCES app/run.cpp app/results.cpp app/validation.cpp
+  SOURCES app/run.cpp app/results.cpp app/validation.cpp app/report.cpp ${report_scripts_source}
   LAYERS io
   PRIVATE TBB::tbb)
 
@@ -72,7 +99,7 @@ target_include_directories(limbmatch_library INTERFACE
 
 add_executable(limbmatch
   cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp
-  cli/serve.cpp)
+  cli/serve.cpp cli/report.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
 target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch limbmatch_service CLI11::CLI11)
 # build/limbmatch, as the scripts and the documents call it.

@@ -9,9 +9,11 @@
 
 #include <unistd.h>
 
+#include "limbmatch/app/report.hpp"
 #include "limbmatch/io/design_json.hpp"
 #include "limbmatch/core/version.hpp"
 #include "limbmatch/io/json_writer.hpp"
+#include "limbmatch/io/limb_json.hpp"
 #include "limbmatch/io/output_files.hpp"
 #include "limbmatch/io/simulation_json.hpp"
 
@@ -84,6 +86,19 @@ Json headlines_json(const Job& job, const RunReport& report) {
   return out;
 }
 
+// The reference's swing in each verify scenario: how it ended and its events
+// (what a report marks on the trajectories' time axes).
+Json reference_swings_json(const RunReport& report) {
+  Json out = Json::array();
+  for (const SimResult& r : report.reference_runs) {
+    Json events = Json::array();
+    for (const Event& e : r.events) events.push_back({{"kind", std::string(to_string(e.kind))}, {"t", e.t}});
+    out.push_back({{"status", std::string(to_string(r.status))}, {"end_time", r.end_time},
+                   {"events", std::move(events)}});
+  }
+  return out;
+}
+
 Json reported_design_json(const SearchJob& s, const ReportedDesign& d, double healthy_mass) {
   Json dj = design_json(s.space, s.target, s.match, d.design, healthy_mass);
   dj["label"] = d.label;
@@ -128,6 +143,8 @@ Json results_head(const Job& job, const RunReport& report) {
   Json coeffs = Json::object();
   for (std::size_t i = 0; i < kCoefficientCount; ++i) coeffs[std::string(kCoefficientNames[i])] = target[i];
   j["reference_coefficients"] = coeffs;
+  j["reference_limb"] = limb_to_json(s.reference);  // an anthropometric preset resolved
+  j["reference_swings"] = reference_swings_json(report);
   j["best"] = headlines_json(job, report);
   j["search"] = summary_without_pareto(s, report.summary);
   j["search"].erase("threads");  // threads_used
@@ -283,7 +300,7 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
   std::size_t best = 0;
   for (const Headline& h : report.headlines) best += h.best != Headline::none ? 1 : 0;
   // Progress in files staged (the trajectories' simulations are most of the work).
-  const double files = (job.output.designs_csv ? 1.0 : 0.0) + 1.0 +
+  const double files = (job.output.designs_csv ? 1.0 : 0.0) + 2.0 +
                        (trajectories ? double(job.verify.scenarios.size() * (1 + best)) : 0.0);
   double staged = 0.0;
   auto step = [&] {
@@ -295,6 +312,8 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
     set.add("designs.csv", designs_csv(job, report));
     step();
   }
+  // The answers' swings go into their files and into the report.
+  std::vector<ReportTrajectory> swings;
   if (trajectories) {
     const SearchJob& s = job.search;
     for (std::size_t k = 0; k < job.verify.scenarios.size(); ++k) {
@@ -302,21 +321,28 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
       const auto& reference = report.reference_runs[k].samples;
       set.add("trajectory_reference" + suffix,
               [&](std::ostream& os) { write_samples_csv(os, reference); });
+      swings.push_back({"reference", k, reference});
       step();
       // Each objective's answer (refined when refinement beat the grid).
       for (const Headline& h : report.headlines) {
         if (h.best == Headline::none) continue;
         const ReportedDesign& d = report.designs[h.best];
-        const SimResult r = simulate(realize(s.space, d.design.x), job.verify.scenarios[k],
-                                     job.verify.path, cancel);
+        SimResult r = simulate(realize(s.space, d.design.x), job.verify.scenarios[k],
+                               job.verify.path, cancel);
         if (r.status == SimStatus::cancelled) throw WriteCancelled();
         set.add("trajectory_" + h.objective.name() + suffix,
                 [&](std::ostream& os) { write_samples_csv(os, r.samples); });
+        swings.push_back({h.objective.name(), k, std::move(r.samples)});
         step();
       }
     }
   }
+  // One document, both for results.json and the report (which reads it as
+  // `limbmatch report` reads the file).
+  const Json results = results_json(job, report);
   set.add("results.json", [&](std::ostream& os) { write_results_json(os, job, report); });
+  step();
+  set.add(kReportName, report_html(results, swings));
   step();
   // Trajectories of an earlier run that had no manifest (other objectives,
   // more scenarios) would pass for this run's: they go too. Nothing else in

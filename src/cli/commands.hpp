@@ -23,6 +23,7 @@ void add_simulate(CLI::App& app, Action& action);  // src/cli/simulate.cpp
 void add_search(CLI::App& app, Action& action);    // src/cli/search.cpp
 void add_run(CLI::App& app, Action& action);       // src/cli/run.cpp: run, validate
 void add_serve(CLI::App& app, Action& action);     // src/cli/serve.cpp
+void add_report(CLI::App& app, Action& action);    // src/cli/report.cpp
 
 // The --help footer of a subcommand: an example, the input it reads and the
 // exit codes (src/cli/run.cpp).

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   limbmatch::cli::add_search(app, action);
   limbmatch::cli::add_run(app, action);
   limbmatch::cli::add_serve(app, action);
+  limbmatch::cli::add_report(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -324,6 +324,24 @@ std::vector<std::string> OutputSet::publish(const std::function<bool(const std::
   return published;
 }
 
+void replace_in_output_set(const std::string& dir, const std::string& name, const std::string& content) {
+  namespace fs = std::filesystem;
+  std::optional<Json> manifest = read_manifest(dir);
+  write_file_atomically((fs::path(dir) / name).string(), content);
+  if (!manifest || !manifest->contains("files") || !(*manifest)["files"].is_array()) return;
+  boost::crc_32_type crc;
+  crc.process_bytes(content.data(), content.size());
+  const Json entry = {{"name", name}, {"bytes", content.size()}, {"crc32", crc_text(crc.checksum())}};
+  Json& files = (*manifest)["files"];
+  const auto it = std::find_if(files.begin(), files.end(),
+                               [&](const Json& f) { return f.value("name", std::string()) == name; });
+  if (it != files.end())
+    *it = entry;
+  else
+    files.push_back(entry);
+  write_file_atomically((fs::path(dir) / kManifestName).string(), manifest->dump(2) + "\n");
+}
+
 std::vector<std::string> check_output_set(const std::string& dir, std::string* run_id) {
   namespace fs = std::filesystem;
   const auto manifest = read_manifest(dir);

@@ -1,5 +1,8 @@
 #include "limbmatch/io/simulation_json.hpp"
 
+#include <algorithm>
+#include <array>
+#include <charconv>
 #include <sstream>
 #include <stdexcept>
 
@@ -145,6 +148,67 @@ void write_samples_csv(const std::string& filename, const std::vector<Sample>& s
   } catch (const std::runtime_error&) {
     throw InputError(filename, {{"", "cannot write the file"}});
   }
+}
+
+namespace {
+
+constexpr std::array<const char*, 20> kSampleColumns = {
+    "t",           "hip",         "shank",          "hip_rate",          "shank_rate",
+    "hip_acc",     "shank_acc",   "energy",         "hip_force_x",       "hip_force_y",
+    "knee_force_x", "knee_force_y", "hip_force_radial", "hip_force_tangential",
+    "knee_force_radial", "knee_force_tangential", "foot_x", "foot_y", "locked", "knee"};
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+}  // namespace
+
+std::vector<Sample> read_samples_csv(std::istream& in) {
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error("line 1: no header row");
+  const std::vector<std::string> header = split_csv_line(line);
+  // Column of each name in kSampleColumns ("knee" only to check the header).
+  std::array<std::size_t, kSampleColumns.size()> column{};
+  for (std::size_t k = 0; k < kSampleColumns.size(); ++k) {
+    const auto at = std::find(header.begin(), header.end(), kSampleColumns[k]);
+    if (at == header.end())
+      throw std::runtime_error(std::string("line 1: no column ") + kSampleColumns[k]);
+    column[k] = static_cast<std::size_t>(at - header.begin());
+  }
+  std::vector<Sample> samples;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split_csv_line(line);
+    std::array<double, kSampleColumns.size()> v{};
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const std::string& cell = column[k] < cells.size() ? cells[column[k]] : std::string();
+      const char* end = cell.data() + cell.size();
+      const auto [ptr, ec] = std::from_chars(cell.data(), end, v[k]);
+      if (ec != std::errc() || ptr != end || cell.empty())
+        throw std::runtime_error("line " + std::to_string(number) + ": column " +
+                                 kSampleColumns[k] + " is not a number");
+    }
+    Sample s;
+    s.t = v[0];
+    s.state = {v[1], v[2], v[3], v[4]};
+    s.theta1_acc = v[5];
+    s.phi_acc = v[6];
+    s.energy = v[7];
+    s.forces.hip = {v[8], v[9]};
+    s.forces.knee = {v[10], v[11]};
+    s.forces.hip_link = {v[12], v[13]};
+    s.forces.knee_link = {v[14], v[15]};
+    s.foot = {v[16], v[17]};
+    s.locked = v[18] != 0.0;
+    samples.push_back(s);
+  }
+  return samples;
 }
 
 }  // namespace limbmatch

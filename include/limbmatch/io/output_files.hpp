@@ -87,6 +87,13 @@ class OutputSet {
 // A fresh run id (a random UUID).
 std::string new_run_id();
 
+// Replaces one file of the set published in `dir` (a report rebuilt from the
+// set's other files): writes it atomically, then the manifest with the
+// file's new size and CRC-32 (the entry added if the manifest lacks it).
+// Without a manifest in `dir` only the file is written. Throws
+// std::runtime_error naming what cannot be written.
+void replace_in_output_set(const std::string& dir, const std::string& name, const std::string& content);
+
 // Reads DIR's manifest and checks every file it names against its size and
 // CRC-32. Returns the problems found (empty: DIR holds one whole set); an
 // absent manifest is one problem. `run_id` receives the manifest's run id.

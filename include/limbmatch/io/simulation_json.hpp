@@ -46,5 +46,10 @@ void write_samples_csv(std::ostream& os, const std::vector<Sample>& samples);  /
 // Writes samples_csv atomically; a file that cannot be written is bad input
 // (InputError naming it).
 void write_samples_csv(const std::string& filename, const std::vector<Sample>& samples);
+// The samples of a CSV that write_samples_csv wrote (columns found by their
+// header names, so a file with more columns reads too; the knee columns are
+// derived and not read). Throws std::runtime_error naming the line and the
+// column that does not read.
+std::vector<Sample> read_samples_csv(std::istream& in);
 
 }  // namespace limbmatch
