@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs every Debian package limbmatch needs to build, test and benchmark.
+# Installs every Debian package limbmatch needs to build, test and benchmark,
+# and the report's Vega-Lite scripts (report/package-lock.json) with npm.
 # Idempotent and fast when everything is present: apt is only touched when a
-# package is missing.
+# package is missing, npm only when report/node_modules is missing or older
+# than the lock file.
 set -euo pipefail
 
 packages=(
@@ -11,7 +13,12 @@ packages=(
   nlohmann-json3-dev libboost-dev libcli11-dev libcpp-httplib-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-jsonschema
+  chromium
 )
+# npm for the report's scripts; a machine whose node already brings npm (a
+# nodejs package from elsewhere) keeps it: Debian's npm would not install
+# beside it.
+if ! command -v npm >/dev/null; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -26,4 +33,12 @@ if ((${#missing[@]})); then
   if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
   "${sudo_cmd[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The scripts report.html inlines (the build embeds them): pinned versions.
+report_dir="$(cd "$(dirname "$0")/.." && pwd)/report"
+if [ ! -f "$report_dir/node_modules/.package-lock.json" ] ||
+   [ "$report_dir/package-lock.json" -nt "$report_dir/node_modules/.package-lock.json" ]; then
+  echo "setup: npm ci in $report_dir" >&2
+  (cd "$report_dir" && npm ci --no-audit --no-fund --loglevel=error)
 fi

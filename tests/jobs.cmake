@@ -15,3 +15,6 @@ limbmatch_test(long_jobs_test)
 limbmatch_test(json_input_test)
 # A run's files published as one set (staging, manifest, cancellation, faults).
 limbmatch_test(output_files_test)
+# report.html: true to results.json, rebuilt by `limbmatch report`, drawn by
+# headless Chromium (tests/check_report.py, tests/browser_report.py).
+limbmatch_test(report_test)

@@ -1,0 +1,205 @@
+#!/usr/bin/python3
+"""Checks DIR/report.html against DIR/results.json and the trajectory CSVs:
+well-formed HTML (every element closed in order), every section (summary,
+drawings, plots, tables), the numbers of the visible summary and of the
+embedded data equal to those of results.json, the plots' data equal to the
+CSVs' samples. Exit 0 if it holds, 1 with every problem on stderr if not."""
+import csv
+import html.parser
+import json
+import math
+import pathlib
+import sys
+
+VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "param",
+        "source", "track", "wbr"}
+
+
+class Page(html.parser.HTMLParser):
+    """The page's element tree, as far as the checks need it: ids, classes,
+    the text under each id'd element, the scripts' text."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack, self.problems = [], []
+        self.by_id, self.text_of, self.attrs_of = {}, {}, {}
+        self.scripts = []  # (attrs, text)
+        self.classes = {}  # class -> count
+        self.rows = {}  # table id -> [[(attrs, text)...]...]
+        self._table = None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        self.stack.append((tag, a, []))
+        for c in a.get("class", "").split():
+            self.classes[c] = self.classes.get(c, 0) + 1
+        if "id" in a:
+            if a["id"] in self.by_id:
+                self.problems.append(f"id {a['id']} twice")
+            self.by_id[a["id"]] = tag
+            self.attrs_of[a["id"]] = a
+        if tag == "table":
+            self._table = a.get("id")
+            self.rows[self._table] = []
+        if tag == "tr" and self._table is not None:
+            self.rows[self._table].append([])
+        if tag in VOID:
+            self.stack.pop()
+
+    def handle_startendtag(self, tag, attrs):
+        self.handle_starttag(tag, attrs)
+        if tag not in VOID:
+            self.handle_endtag(tag)
+
+    def handle_endtag(self, tag):
+        if tag in VOID:
+            return
+        if not self.stack or self.stack[-1][0] != tag:
+            open_tag = self.stack[-1][0] if self.stack else "nothing"
+            self.problems.append(f"</{tag}> closes <{open_tag}> at line {self.getpos()[0]}")
+            return
+        name, a, text = self.stack.pop()
+        joined = "".join(text)
+        if "id" in a:
+            self.text_of[a["id"]] = joined
+        if name == "script":
+            self.scripts.append((a, joined))
+        if name in ("td", "th") and self._table is not None and self.rows[self._table]:
+            self.rows[self._table][-1].append((a, joined))
+        if name == "table":
+            self._table = None
+        if self.stack:  # an element's text is its parent's too
+            self.stack[-1][2].append(joined)
+
+    def handle_data(self, data):
+        if self.stack:
+            self.stack[-1][2].append(data)
+
+
+def g4(x):
+    return "%.4g" % x
+
+
+def plotted(x):
+    return float("%.6g" % x)
+
+
+def near(a, b):
+    return abs(a - b) <= 1e-9 * max(1.0, abs(a), abs(b))
+
+
+def main(directory):
+    d = pathlib.Path(directory)
+    problems = []
+    expect = lambda ok, what: ok or problems.append(what)  # noqa: E731
+    results = json.load(open(d / "results.json"))
+    text = open(d / "report.html", encoding="utf-8").read()
+    page = Page()
+    page.feed(text)
+    page.close()
+    problems += page.problems
+    expect(not page.stack, f"unclosed elements: {[t for t, _, _ in page.stack]}")
+    expect(text.startswith("<!DOCTYPE html>"), "no doctype")
+    for section in ("summary", "drawings", "plots", "tables"):
+        expect(page.by_id.get(section) == "section", f"no section {section}")
+    # Self-contained: nothing is fetched.
+    for needle in ("src=\"http", "href=\"http", "<link ", "src=\"//"):
+        expect(needle not in text, f"the page loads something: {needle}")
+
+    data = json.loads(next(t for a, t in page.scripts if a.get("id") == "limbmatch-data"))
+    s, search = data["summary"], results["search"]
+    for key in ("points", "solutions", "pareto_count", "degenerate"):
+        expect(s[key] == search[key], f"summary {key}: {s[key]} != {search[key]}")
+    expect(s["run_id"] == results["run_id"], "run id")
+    expect(page.text_of["summary-points"].startswith(str(search["points"]) + " "), "visible points")
+    expect(page.text_of["summary-solutions"].startswith(str(search["solutions"]) + " "), "visible solutions")
+
+    found = [b for b in results["best"] if b["found"]]
+    expect(len(s["best"]) == len(found), "best count")
+    designs = {x["label"]: x for x in results["designs"]}
+    for b, shown in zip(found, s["best"]):
+        for key in ("objective", "label", "origin", "total_mass", "prosthesis_mass", "saving", "verified"):
+            expect(shown.get(key) == b.get(key), f"best {b['objective']} {key}: {shown.get(key)} != {b.get(key)}")
+        li = page.text_of["summary-best"]
+        phrase = f"{g4(b['total_mass'])} kg"
+        if "saving" in b:
+            phrase += ", %+.4g %% total mass" % -b["saving"]["percent"]
+        design = designs[b["label"]]
+        if "verification" in design:
+            n = len(design["verification"]["scenarios"])
+            if design["verification"]["verified"]:
+                phrase += f", verified on {n} scenario" + ("" if n == 1 else "s")
+            else:
+                phrase += ", not verified"
+        expect(phrase in li, f"visible answer for {b['objective']}: {phrase!r} not in {li!r}")
+        expect(f"prosthesis {g4(b['prosthesis_mass'])} kg" in li, f"prosthesis mass of {b['objective']}")
+
+    # Drawings: the reference and each found objective's answer.
+    expect(page.classes.get("leg", 0) == 1 + len(found), f"{page.classes.get('leg', 0)} leg drawings")
+    masses = sum(len(designs[b["label"]]["limb"][k].get("masses", [])) for b in found for k in ("thigh", "shank"))
+    masses += sum(len(results["reference_limb"][k].get("masses", [])) for k in ("thigh", "shank"))
+    expect(page.classes.get("mass", 0) == masses, f"{page.classes.get('mass', 0)} point masses drawn, {masses} in all")
+
+    # Plots: a div per figure, the figures the run calls for.
+    names = [f["name"] for f in data["figures"]]
+    scenarios = len(results["job"]["verify"]["scenarios"]) if results["job"]["verify"]["enabled"] else 0
+    has_csv = (d / "trajectory_reference_scenario0.csv").exists()
+    wanted = ([f"trajectories_scenario{k}" for k in range(scenarios)] + ["swing"] if has_csv else [])
+    wanted.append("design_space")
+    if isinstance(results["job"]["match"], dict) and results["job"]["match"].get("level") == "similar":
+        wanted.append("lambda")
+    expect(names == wanted, f"figures {names}, wanted {wanted}")
+    for n in names:
+        expect(page.by_id.get("fig-" + n) == "div", f"no div for figure {n}")
+    for f in data["figures"]:
+        spec = json.dumps(f["spec"], ensure_ascii=False)
+        if f["name"].startswith("trajectories_scenario"):
+            k = int(f["name"][len("trajectories_scenario"):])
+            rows = f["spec"]["datasets"]["swing"]
+            ref = [r for r in rows if r["design"] == "reference"]
+            with open(d / f"trajectory_reference_scenario{k}.csv") as fh:
+                samples = list(csv.DictReader(fh))
+            expect(len(ref) > 0, f"scenario {k}: no reference rows")
+            step = max(1, math.ceil(len(samples) / 1000))
+            for r, row in zip(ref, samples[::step]):
+                want = (plotted(float(row["t"])), plotted(float(row["hip"]) * 180 / math.pi),
+                        plotted(math.hypot(float(row["hip_force_x"]), float(row["hip_force_y"]))))
+                got = (r["t"], r["hip"], r["hip_force"])
+                if not all(near(a, b) for a, b in zip(got, want)):
+                    problems.append(f"scenario {k}: plotted {got} != samples {want}")
+                    break
+            events = [e["t"] for e in f["spec"]["datasets"]["events"]]
+            expect(events == [e["t"] for e in results["reference_swings"][k]["events"]], f"scenario {k} events")
+            for title in ("time t [s]", "hip angle θ1 [deg]", "knee flexion κ [deg]", "[N]"):
+                expect(title in spec, f"{f['name']}: no axis {title}")
+        if f["name"] == "design_space":
+            expect("total mass [kg]" in spec and "M1/M2 [-]" in spec, "design space axes")
+            pts = f["spec"]["data"]["values"]
+            expect(sum(1 for p in pts if p["set"] == "Pareto set") == len(search["pareto"]), "Pareto points")
+            expect(sum(1 for p in pts if p["set"].startswith("solutions")) == min(len(search["sample"]), 4000),
+                   "solution points")
+
+    # Tables: every design (the first 500), its figures as in results.json.
+    rows = page.rows["designs-table"][1:]
+    expect(len(rows) == min(500, len(results["designs"])), f"{len(rows)} design rows")
+    for row, design in zip(rows, results["designs"]):
+        expect(row[0][1] == design["label"], f"row {row[0][1]} != {design['label']}")
+        header = [t for _, t in page.rows["designs-table"][0]]
+        mass = row[header.index("total mass [kg]")][0]
+        expect(float(mass["data-v"]) == design["total_mass"], f"{design['label']} total mass")
+    # The Pareto table shows designs equal to 1e-9 once.
+    distinct = []
+    for p in search["pareto"]:
+        if not any(near(q["total_mass"], p["total_mass"]) and
+                   all(near(q["variables"][k], p["variables"][k]) for k in p["variables"]) for q in distinct):
+            distinct.append(p)
+    expect(len(page.rows["pareto-table"]) - 1 == min(500, len(distinct)),
+           f"{len(page.rows['pareto-table']) - 1} Pareto rows, {len(distinct)} distinct designs")
+
+    for p in problems:
+        print(f"{d}/report.html: {p}", file=sys.stderr)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(max(main(a) for a in sys.argv[1:]))
