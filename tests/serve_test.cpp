@@ -253,6 +253,13 @@ void expect_same_results(httplib::Client& c, const std::string& id, const std::s
     if (name.ends_with(".csv")) {
       EXPECT_EQ(file->get_header_value("Content-Type"), "text/csv; charset=utf-8");
     }
+    if (name == "report.html") {
+      // The report names its run (and its job's source), so it is the
+      // service's own: the page of this job's results.
+      EXPECT_EQ(file->get_header_value("Content-Type"), "text/html; charset=utf-8");
+      EXPECT_NE(file->body.find(Json::parse(r->body)["run_id"].get<std::string>()), std::string::npos);
+      continue;
+    }
     EXPECT_TRUE(file->body == read_file(dir + "/" + name)) << name << " differs";
   }
   std::set<std::string> written;

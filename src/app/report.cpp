@@ -401,30 +401,30 @@ Json design_space_values(const Json& results, std::string& solutions_label) {
   std::size_t shown = 0;
   for (std::size_t i = 0; i < sample.size(); i += step, ++shown) {
     const Json& d = sample[i];
-    values.push_back({{"set", ""}, {"label", "sample"}, {"total_mass", d.at("total_mass")},
+    values.push_back({{"set", ""}, {"rank", 0}, {"label", "sample"}, {"total_mass", d.at("total_mass")},
                       {"mass_ratio", d.at("mass_ratio")}, {"lambda", d.at("lambda")}});
   }
   solutions_label = "solutions (" + std::to_string(shown) + " of " +
                     std::to_string(results.at("search").value("solutions", std::uint64_t{0})) + ")";
   for (Json& v : values) v["set"] = solutions_label;
   for (const Json& d : results.at("search").at("pareto"))
-    values.push_back({{"set", "Pareto set"}, {"label", "pareto"}, {"total_mass", d.at("total_mass")},
+    values.push_back({{"set", "Pareto set"}, {"rank", 1}, {"label", "pareto"}, {"total_mass", d.at("total_mass")},
                       {"mass_ratio", d.at("mass_ratio")}, {"lambda", d.at("lambda")}});
   for (const Json* b : found_best(results)) {
     const std::string objective = b->at("objective").get<std::string>();
     if (b->contains("grid"))
       if (const Json* g = design_by_label(results, b->at("grid").at("label").get<std::string>()))
-        values.push_back({{"set", "grid best"}, {"label", g->at("label")}, {"total_mass", g->at("total_mass")},
+        values.push_back({{"set", "grid best"}, {"rank", 2}, {"label", g->at("label")}, {"total_mass", g->at("total_mass")},
                           {"mass_ratio", g->at("mass_ratio")}, {"lambda", g->at("lambda")}});
     if (const Json* d = design_by_label(results, b->at("label").get<std::string>()))
-      values.push_back({{"set", "answer (" + objective + ")"}, {"label", d->at("label")},
+      values.push_back({{"set", "answer (" + objective + ")"}, {"rank", 3}, {"label", d->at("label")},
                         {"total_mass", d->at("total_mass")}, {"mass_ratio", d->at("mass_ratio")},
                         {"lambda", d->at("lambda")}});
   }
   const Json& limb = results.at("reference_limb");
   const double shank = link_mass(limb.at("shank"));
   if (shank > 0.0)
-    values.push_back({{"set", "reference"}, {"label", "reference"}, {"total_mass", limb_mass(limb)},
+    values.push_back({{"set", "reference"}, {"rank", 4}, {"label", "reference"}, {"total_mass", limb_mass(limb)},
                       {"mass_ratio", link_mass(limb.at("thigh")) / shank}, {"lambda", 1.0}});
   return values;
 }
@@ -433,19 +433,19 @@ ReportFigure design_space_figure(const Json& results, bool lambda) {
   std::string solutions;
   const Json values = design_space_values(results, solutions);
   Json domain = {solutions, "Pareto set", "grid best"}, colours = {"#c8c8c8", "#000000", "#666666"},
-       shapes = {"circle", "square", "diamond"}, sizes = {16, 40, 90};
+       shapes = {"circle", "square", "diamond"}, sizes = {30, 60, 120};
   std::size_t i = 0;
   for (const Json* b : found_best(results)) {
     domain.push_back("answer (" + b->at("objective").get<std::string>() + ")");
     colours.push_back(design_style(i).colour);
     shapes.push_back(i % 2 == 0 ? "triangle-up" : "triangle-down");
-    sizes.push_back(160);
+    sizes.push_back(240);
     ++i;
   }
   domain.push_back("reference");
   colours.push_back(kReferenceColour);
   shapes.push_back("cross");
-  sizes.push_back(200);
+  sizes.push_back(280);
   const Json set = {{"field", "set"}, {"type", "nominal"}, {"title", ""},
                     {"scale", {{"domain", domain}, {"range", colours}}}};
   Json x = lambda ? axis("total_mass", "total mass [kg]") : axis("mass_ratio", "thigh/shank mass ratio M1/M2 [-]");
@@ -466,9 +466,11 @@ ReportFigure design_space_figure(const Json& results, bool lambda) {
               {"y", y},
               {"color", set},
               {"shape", {{"field", "set"}, {"type", "nominal"}, {"scale", {{"domain", domain}, {"range", shapes}}}}},
-              {"size", {{"field", "set"}, {"type", "nominal"}, {"legend", nullptr},
-                        {"scale", {{"domain", domain}, {"range", sizes}}}}},
-              {"order", {{"field", "set"}, {"sort", "ascending"}}},
+              // An ordinal scale: each set its own size (a point scale would spread them).
+              {"size", {{"field", "set"}, {"type", "ordinal"}, {"sort", domain}, {"legend", nullptr},
+                        {"scale", {{"type", "ordinal"}, {"domain", domain}, {"range", sizes}}}}},
+              // The answers and the reference drawn last, over the solutions.
+              {"order", {{"field", "rank"}, {"type", "quantitative"}, {"sort", "ascending"}}},
               {"tooltip", Json::array({{{"field", "label"}}, {{"field", "total_mass"}, {"title", "total mass [kg]"}},
                                        {{"field", "mass_ratio"}, {"title", "M1/M2"}}})}}}};
   return f;
@@ -479,7 +481,7 @@ ReportFigure design_space_figure(const Json& results, bool lambda) {
 // One leg hanging straight, to scale: links as lines, point masses as discs
 // and segments as bars (area by mass), each link's centre of mass marked.
 struct Drawing {
-  std::string title;
+  std::string title, subtitle;
   const Json* limb;
   std::vector<std::string> free_names[2];  // the last masses of each link are the free ones
 };
@@ -487,13 +489,21 @@ struct Drawing {
 constexpr double kPixelsPerMetre = 300.0;
 
 std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
-  const double width = 200.0, top = 24.0, height = top + leg_length * kPixelsPerMetre + 40.0;
-  const double cx = 100.0;
+  const double width = 250.0, top = 24.0, height = top + leg_length * kPixelsPerMetre + 52.0;
+  const double cx = 125.0;
+  // Labels, moved apart after the parts are drawn: masses on the left,
+  // segments on the right.
+  struct Label {
+    bool right;
+    double y;
+    std::string text;
+  };
+  std::vector<Label> labels;
   // Disc area proportional to mass, the heaviest part 14 px in radius.
   auto radius = [&](double m) { return max_mass > 0.0 ? 14.0 * std::sqrt(std::max(m, 0.0) / max_mass) : 0.0; };
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"leg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" role=\"img\"><title>" << escape(d.title) << "</title>";
+    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" role=\"img\"><title>" << escape(d.title + ", " + d.subtitle) << "</title>";
   double y0 = top;
   const char* links[] = {"thigh", "shank"};
   for (int li = 0; li < 2; ++li) {
@@ -519,8 +529,7 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
           << w << "\" height=\"" << std::max((b - a) * kPixelsPerMetre, 2.0) << "\" fill=\""
           << (residual ? "url(#hatch)" : "#b0b0b0") << "\" stroke=\"#000\" opacity=\"0.85\"><title>segment "
           << num(mass) << " kg, centre of mass at " << num(com) << " m</title></rect>";
-        o << "<text x=\"" << cx + w / 2 + 3 << "\" y=\"" << y0 + com * kPixelsPerMetre + 4
-          << "\" font-size=\"10\">" << num(mass) << " kg" << (residual ? " (residual limb)" : "") << "</text>";
+        labels.push_back({true, y0 + com * kPixelsPerMetre + 4, num(mass) + " kg" + (residual ? " (residual)" : "")});
         m += mass;
         s += mass * com;
       }
@@ -536,8 +545,7 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
         << "\" fill=\"" << (free ? "#000" : residual ? "url(#hatch)" : "#fff") << "\" stroke=\"#000\"><title>"
         << escape(name) << num(mass) << " kg at " << num(pos) << " m" << (free ? "" : " (fixed)")
         << "</title></circle>";
-      o << "<text x=\"" << cx - radius(mass) - 4 << "\" y=\"" << y + 4 << "\" font-size=\"10\" text-anchor=\"end\">"
-        << escape(name) << num(mass) << " kg</text>";
+      labels.push_back({false, y + 4, name + num(mass) + " kg"});
       m += mass;
       s += mass * pos;
     }
@@ -552,22 +560,31 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
     y0 = y1;
   }
   o << "<circle cx=\"" << cx << "\" cy=\"" << y0 << "\" r=\"3\" fill=\"#000\"/>";
-  o << "<text x=\"" << cx << "\" y=\"" << height - 8 << "\" font-size=\"11\" text-anchor=\"middle\">"
-    << escape(d.title) << "</text></svg>";
+  std::stable_sort(labels.begin(), labels.end(), [](const Label& a, const Label& b) { return a.y < b.y; });
+  double next[2] = {0.0, 0.0};  // the first free baseline per side
+  for (const Label& l : labels) {
+    const double y = std::max(l.y, next[l.right]);
+    next[l.right] = y + 11.0;
+    o << "<text x=\"" << (l.right ? cx + 12 : cx - 16) << "\" y=\"" << y << "\" font-size=\"10\" text-anchor=\""
+      << (l.right ? "start" : "end") << "\">" << escape(l.text) << "</text>";
+  }
+  o << "<text x=\"" << cx << "\" y=\"" << height - 22 << "\" font-size=\"11\" font-weight=\"bold\" "
+    << "text-anchor=\"middle\">" << escape(d.title) << "</text><text x=\"" << cx << "\" y=\"" << height - 8
+    << "\" font-size=\"11\" text-anchor=\"middle\">" << escape(d.subtitle) << "</text></svg>";
   return o.str();
 }
 
 std::string drawings_html(const Json& results) {
   std::vector<Drawing> drawings;
-  drawings.push_back({"reference, " + num(limb_mass(results.at("reference_limb"))) + " kg",
+  drawings.push_back({"reference", num(limb_mass(results.at("reference_limb"))) + " kg",
                       &results.at("reference_limb"),
                       {}});
   const Json& design = results.at("job").at("design");
   for (const Json* b : found_best(results)) {
     const Json* d = design_by_label(results, b->at("label").get<std::string>());
     if (d == nullptr) continue;
-    Drawing dr{objective_phrase(b->at("objective").get<std::string>()) + ", " + num(number(*d, "total_mass")) +
-                   " kg",
+    Drawing dr{objective_phrase(b->at("objective").get<std::string>()),
+               num(number(*d, "total_mass")) + " kg, " + b->at("label").get<std::string>(),
                &d->at("limb"),
                {}};
     int li = 0;
