@@ -82,7 +82,7 @@ void add_report(CLI::App& app, Action& action) {
   cmd->callback([&action, dir, figures_dir] {
     action = [dir, figures_dir]() -> int {
       const std::string results_path = (fs::path(*dir) / "results.json").string();
-      const Json results = load_json_file(results_path);
+      const Json results = load_json_file(results_path, kMaxResultsBytes);
       std::string html;
       std::vector<ReportFigure> figures;
       try {

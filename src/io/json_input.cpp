@@ -342,7 +342,7 @@ Json parse_json_text(std::string_view text, const std::string& source) {
   }
 }
 
-Json load_json_file(const std::string& filename) {
+Json load_json_file(const std::string& filename, std::size_t max_bytes) {
   std::error_code ec;
   const auto status = std::filesystem::status(filename, ec);
   if (ec || !std::filesystem::exists(status))
@@ -350,9 +350,9 @@ Json load_json_file(const std::string& filename) {
   if (!std::filesystem::is_regular_file(status))
     throw InputError(filename, {{"", "is not a regular file (a device or a pipe is not read)"}});
   const auto size = std::filesystem::file_size(filename, ec);
-  if (!ec && size > kMaxJsonBytes)
+  if (!ec && size > max_bytes)
     throw InputError(filename, {{"", "is " + std::to_string(size) + " bytes, more than the " +
-                                         std::to_string(kMaxJsonBytes) +
+                                         std::to_string(max_bytes) +
                                          " a limbmatch document may be"}});
   std::ifstream in(filename, std::ios::binary);
   if (!in) throw InputError(filename, {{"", "cannot open the file"}});

@@ -136,7 +136,12 @@ inline constexpr std::size_t kMaxJsonDepth = 64;
 Json parse_json_text(std::string_view text, const std::string& source);
 
 // Parses a file as JSON; throws InputError (naming the file) when it cannot be
-// read, breaks the limits above or is not valid JSON.
-Json load_json_file(const std::string& filename);
+// read, breaks the limits above or is not valid JSON. `max_bytes` replaces
+// kMaxJsonBytes for documents limbmatch wrote itself (a results.json of a
+// large sample is larger).
+Json load_json_file(const std::string& filename, std::size_t max_bytes = kMaxJsonBytes);
+
+// The size limit for a results.json read back (limbmatch report): 4 GiB.
+inline constexpr std::size_t kMaxResultsBytes = std::size_t{4} << 30;
 
 }  // namespace limbmatch
