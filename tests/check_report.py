@@ -123,7 +123,8 @@ def main(directory):
         li = page.text_of["summary-best"]
         phrase = f"{g4(b['total_mass'])} kg"
         if "saving" in b:
-            phrase += ", %+.4g %% total mass" % -b["saving"]["percent"]
+            change = -b["saving"]["percent"]
+            phrase += ", %s %% total mass" % ("+0" if abs(change) < 1e-9 else "%+.4g" % change)
         design = designs[b["label"]]
         if "verification" in design:
             n = len(design["verification"]["scenarios"])

@@ -46,6 +46,9 @@ std::string signed_num(double x) {
   return text;
 }
 
+// A change in percent: round-off off the healthy leg's mass reads as none.
+std::string change_text(double percent) { return std::abs(percent) < 1e-9 ? "+0" : signed_num(percent); }
+
 // JSON for a <script> block: "</" never closes it early ("<\/" is the same
 // JSON string).
 std::string script_json(const Json& j) {
@@ -856,7 +859,7 @@ std::string summary_html(const Json& results) {
     const Json* d = design_by_label(results, b.at("label").get<std::string>());
     o += num(b.at("total_mass").get<double>()) + " kg";
     if (b.contains("saving"))
-      o += ", " + signed_num(-b["saving"].at("percent").get<double>()) + " % total mass";
+      o += ", " + change_text(-b["saving"].at("percent").get<double>()) + " % total mass";
     o += ", " + verification_text(d) + "; prosthesis " + num(b.at("prosthesis_mass").get<double>()) + " kg; " +
          escape(b.at("label").get<std::string>());
     if (b.value("origin", std::string()) == "refine" && d && d->contains("solver"))
