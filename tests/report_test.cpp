@@ -138,6 +138,30 @@ TEST(Report, StaysSmallForAHundredThousandSolutions) {
   fs::remove_all(small_run());
 }
 
+// A run that found nothing still gets its page: the reference drawn and
+// plotted, every objective saying it found no design.
+TEST(Report, ARunWithoutSolutionsShowsTheReference) {
+  Json results = load_json_file(small_run() + "/results.json");
+  std::vector<ReportTrajectory> trajectories;
+  for (ReportTrajectory& t : read_report_trajectories(small_run(), results))
+    if (t.design == "reference") trajectories.push_back(std::move(t));
+  for (Json& b : results["best"]) b = {{"objective", b["objective"]}, {"found", false}};
+  results["designs"] = Json::array();
+  results["search"]["pareto"] = Json::array();
+  results["search"]["sample"] = Json::array();
+  results["search"]["solutions"] = 0;
+  const std::string html = report_html(results, trajectories);
+  EXPECT_NE(html.find("no design matches"), std::string::npos);
+  std::size_t legs = 0;
+  for (std::size_t at = 0; (at = html.find("class=\"leg\"", at)) != std::string::npos; ++at) ++legs;
+  EXPECT_EQ(legs, 1u);  // the reference alone
+  std::vector<std::string> names;
+  for (const ReportFigure& f : report_figures(results, trajectories)) names.push_back(f.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"trajectories_scenario0", "trajectories_scenario1", "swing",
+                                             "design_space"}));
+  fs::remove_all(small_run());
+}
+
 TEST(Report, FiguresAreWrittenAsSpecsAndSvgs) {
   const std::string out = fresh_dir("figures");
   const auto r = run_cli("report " + small_run() + " --figures " + out);
