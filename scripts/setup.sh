@@ -13,11 +13,12 @@ packages=(
   nlohmann-json3-dev libboost-dev libcli11-dev libcpp-httplib-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-jsonschema
-  chromium
 )
+# Headless Chromium loads the reports in the tests (tests/browser_report.py);
 # npm for the report's scripts; a machine whose node already brings npm (a
 # nodejs package from elsewhere) keeps it: Debian's npm would not install
 # beside it.
+packages+=(chromium)
 if ! command -v npm >/dev/null; then packages+=(npm); fi
 
 missing=()
