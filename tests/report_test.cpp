@@ -26,20 +26,11 @@ using test::read_file;
 using test::run_cli;
 using test::source_path;
 
-// Under AddressSanitizer a run is ten to twenty times slower, and Chromium
-// is not what the sanitizers check: the browser test runs in the Release
-// tree only.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+// Under AddressSanitizer (test::kSanitized) a run is ten to twenty times
+// slower, and Chromium is not what the sanitizers check: the browser test
+// runs in the Release tree only, and the sanitized tree reports the three
+// smallest shipped jobs.
+using test::kSanitized;
 
 std::string fresh_dir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "limbmatch_report_" + std::to_string(::getpid()) + "_" + name;
@@ -61,6 +52,11 @@ std::vector<std::string> shipped_jobs() {
     if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().filename().string());
   }
   std::sort(jobs.begin(), jobs.end());
+  if (kSanitized)
+    std::erase_if(jobs, [](const std::string& name) {
+      return name != "sys_h_full.json" && name != "sys_h_kinematic.json" &&
+             name != "sys_h_kinematic_grid.json";
+    });
   return jobs;
 }
 
@@ -150,8 +146,12 @@ TEST(Report, ARunWithoutSolutionsShowsTheReference) {
   results["search"]["pareto"] = Json::array();
   results["search"]["sample"] = Json::array();
   results["search"]["solutions"] = 0;
+  results["no_solution"] = {{"message", "no design matches the reference (lambda = 1); the largest "
+                                        "lambda a design of this space matches is 0.75"}};
   const std::string html = report_html(results, trajectories);
   EXPECT_NE(html.find("no design matches"), std::string::npos);
+  // Why, as the run worked it out.
+  EXPECT_NE(html.find("the largest lambda a design of this space matches is 0.75"), std::string::npos);
   std::size_t legs = 0;
   for (std::size_t at = 0; (at = html.find("class=\"leg\"", at)) != std::string::npos; ++at) ++legs;
   EXPECT_EQ(legs, 1u);  // the reference alone

@@ -847,7 +847,12 @@ std::string summary_html(const Json& results) {
        ")</dd>";
   o += "<dt>solutions</dt><dd id=\"summary-solutions\">" + std::to_string(search.at("solutions").get<std::uint64_t>()) +
        " (" + std::to_string(search.value("pareto_count", std::uint64_t{0})) + " non-dominated, " +
-       std::to_string(search.value("degenerate", std::uint64_t{0})) + " degenerate tuples skipped)</dd></dl>";
+       std::to_string(search.value("degenerate", std::uint64_t{0})) + " degenerate tuples skipped)</dd>";
+  // Why there is no design, when there is none (results.json's no_solution).
+  if (results.contains("no_solution"))
+    o += "<dt>no solution</dt><dd id=\"summary-no-solution\">" +
+         escape(results["no_solution"].at("message").get<std::string>()) + "</dd>";
+  o += "</dl>";
   o += "<h3>The answer per objective</h3><ul id=\"summary-best\">";
   for (const Json& b : results.at("best")) {
     const std::string objective = b.at("objective").get<std::string>();

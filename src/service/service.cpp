@@ -656,10 +656,20 @@ struct Service::Impl {
         store.set_final(id, JobStatus::cancelled, unix_now(),
                         error_object("cancelled", "cancelled by a request while queued").dump(), "");
       } else if (auto run = running.find(id); run != running.end()) {
+        // A job's final state is stored before it leaves `running`: one that
+        // has finished is not cancelled.
+        if (const auto now = store.get(id); now && is_final(now->status))
+          return send_error(res, 409, "conflict",
+                            std::string("the job is ") + to_string(now->status) +
+                                ": only a queued or running job can be cancelled");
         job = run->second;
         job->token.request();
         // The job stops within 0.1 s of work; wait for it a little longer.
         ended.wait_for(lock, std::chrono::seconds(2), [&] { return running.count(id) == 0; });
+        // It may have finished its last phase before it saw the request.
+        if (const auto now = store.get(id); now && now->status == JobStatus::done)
+          return send_error(res, 409, "conflict",
+                            "the job finished (done) before it could be cancelled");
       } else {
         const auto now = store.get(id);
         if (now && is_final(now->status))
