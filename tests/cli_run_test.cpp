@@ -28,11 +28,7 @@ namespace fs = std::filesystem;
 using test::run_cli;
 using test::source_path;
 
-std::string fresh_dir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "limbmatch_run_" + std::to_string(::getpid()) + "_" + name;
-  fs::remove_all(dir);
-  return dir;
-}
+std::string fresh_dir(const std::string& name) { return test::fresh_dir("run", name); }
 
 int validate_with_schema(const std::string& schema, const std::string& instance) {
   const std::string cmd = "/usr/bin/python3 " + source_path("tests/validate_json.py") + " " +
@@ -41,16 +37,6 @@ int validate_with_schema(const std::string& schema, const std::string& instance)
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::vector<std::string> shipped_jobs() {
-  std::vector<std::string> jobs;
-  for (const auto& entry : fs::directory_iterator(source_path("problems"))) {
-    if (entry.path().extension() != ".json") continue;
-    const Json doc = load_json_file(entry.path().string());
-    if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().filename().string());
-  }
-  std::sort(jobs.begin(), jobs.end());
-  return jobs;
-}
 
 class ShippedJob : public ::testing::TestWithParam<std::string> {};
 
@@ -122,7 +108,7 @@ TEST_P(ShippedJob, RunsAndWritesConformingResults) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(shipped_jobs()),
+INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(test::shipped_jobs()),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.size() - 5);
                            for (char& c : n)

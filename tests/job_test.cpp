@@ -24,21 +24,11 @@ int validate(const std::string& instance) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::vector<std::string> shipped_jobs() {
-  std::vector<std::string> jobs;
-  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("problems"))) {
-    if (entry.path().extension() != ".json") continue;
-    const Json doc = load_json_file(entry.path().string());
-    if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().string());
-  }
-  std::sort(jobs.begin(), jobs.end());
-  return jobs;
-}
 
 TEST(JobSchema, EveryShippedJobConforms) {
-  const auto jobs = shipped_jobs();
+  const auto jobs = test::shipped_jobs();
   ASSERT_GE(jobs.size(), 6u);
-  for (const auto& job : jobs) EXPECT_EQ(validate(job), 0) << job;
+  for (const auto& job : jobs) EXPECT_EQ(validate(test::source_path("problems/" + job)), 0) << job;
 }
 
 TEST(JobSchema, RejectsUnknownKeysAndMissingParts) {

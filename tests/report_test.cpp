@@ -32,11 +32,7 @@ using test::source_path;
 // smallest shipped jobs.
 using test::kSanitized;
 
-std::string fresh_dir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "limbmatch_report_" + std::to_string(::getpid()) + "_" + name;
-  fs::remove_all(dir);
-  return dir;
-}
+std::string fresh_dir(const std::string& name) { return test::fresh_dir("report", name); }
 
 int python(const std::string& script, const std::string& args) {
   const std::string cmd = "/usr/bin/python3 " + source_path(script) + " " + args;
@@ -44,21 +40,6 @@ int python(const std::string& script, const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::vector<std::string> shipped_jobs() {
-  std::vector<std::string> jobs;
-  for (const auto& entry : fs::directory_iterator(source_path("problems"))) {
-    if (entry.path().extension() != ".json") continue;
-    const Json doc = load_json_file(entry.path().string());
-    if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().filename().string());
-  }
-  std::sort(jobs.begin(), jobs.end());
-  if (kSanitized)
-    std::erase_if(jobs, [](const std::string& name) {
-      return name != "sys_h_full.json" && name != "sys_h_kinematic.json" &&
-             name != "sys_h_kinematic_grid.json";
-    });
-  return jobs;
-}
 
 class ShippedJobReport : public ::testing::TestWithParam<std::string> {};
 
@@ -89,7 +70,7 @@ TEST_P(ShippedJobReport, IsTrueToTheResultsAndDrawsInABrowser) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, ShippedJobReport, ::testing::ValuesIn(shipped_jobs()),
+INSTANTIATE_TEST_SUITE_P(Problems, ShippedJobReport, ::testing::ValuesIn(test::shipped_jobs(true)),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.size() - 5);
                            for (char& c : n)

@@ -43,12 +43,7 @@ using test::read_file;
 using test::run_cli;
 using test::source_path;
 
-std::string fresh_dir(const std::string& name) {
-  const std::string dir =
-      ::testing::TempDir() + "limbmatch_serve_" + std::to_string(::getpid()) + "_" + name;
-  fs::remove_all(dir);
-  return dir;
-}
+std::string fresh_dir(const std::string& name) { return test::fresh_dir("serve", name); }
 
 // A `limbmatch serve` process.
 class Server {
@@ -209,24 +204,6 @@ std::string differences(const Json& a, const Json& b) {
   return text;
 }
 
-// Every shipped job; under AddressSanitizer, where each run is some twenty
-// times slower, the three smallest (the service's code paths are the same).
-std::vector<std::string> shipped_jobs() {
-  std::vector<std::string> jobs;
-  for (const auto& entry : fs::directory_iterator(source_path("problems"))) {
-    if (entry.path().extension() != ".json") continue;
-    const Json doc = load_json_file(entry.path().string());
-    if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().string());
-  }
-  std::sort(jobs.begin(), jobs.end());
-  if (test::kSanitized)
-    std::erase_if(jobs, [](const std::string& f) {
-      const std::string name = fs::path(f).filename().string();
-      return name != "sys_h_full.json" && name != "sys_h_kinematic.json" &&
-             name != "sys_h_kinematic_grid.json";
-    });
-  return jobs;
-}
 
 // A job whose search takes far longer than any test waits (it is always
 // cancelled, interrupted or killed).
@@ -281,7 +258,10 @@ TEST(Serve, ShippedJobsGiveTheResultsOfLimbmatchRun) {
   Server server(data, {"--max-running", "2", "--quiet"});
   auto c = server.client();
   std::vector<std::pair<std::string, std::string>> jobs;  // file, id
-  for (const auto& file : shipped_jobs()) jobs.emplace_back(file, submit(c, read_file(file)));
+  for (const auto& name : test::shipped_jobs(true)) {
+    const std::string file = source_path("problems/" + name);
+    jobs.emplace_back(file, submit(c, read_file(file)));
+  }
   ASSERT_GE(jobs.size(), test::kSanitized ? 3u : 5u);
   for (const auto& [file, id] : jobs) {
     const std::string dir = fresh_dir("cli_" + fs::path(file).stem().string());

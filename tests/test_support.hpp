@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -31,6 +32,15 @@ inline constexpr bool kSanitized = false;
 #else
 inline constexpr bool kSanitized = false;
 #endif
+
+// An empty path under the test temporary directory, unique to this process:
+// TMP/limbmatch_<kind>_<pid>_<name> (removed if a previous run left it).
+inline std::string fresh_dir(const std::string& kind, const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "limbmatch_" + kind + "_" +
+                          std::to_string(::getpid()) + "_" + name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
 
 inline std::string source_path(const std::string& relative) {
   return std::string(LIMBMATCH_SOURCE_DIR) + "/" + relative;
@@ -191,6 +201,34 @@ inline DesignSpace sys_h_space() {
   s.shank.free = {{"m2a", {0, 4}, {0, 0.2}, PositionAnchor::joint},
                   {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
   return s;
+}
+
+}  // namespace limbmatch::test
+
+#include <algorithm>
+
+#include "limbmatch/io/json_input.hpp"
+
+namespace limbmatch::test {
+
+// The shipped design jobs (problems/*.json that have a design), by file
+// name, sorted. With `smallest_when_sanitized`, under AddressSanitizer only
+// the three smallest: tests that run every job end to end take them there,
+// since each run is some twenty times slower and the code paths are the same.
+inline std::vector<std::string> shipped_jobs(bool smallest_when_sanitized = false) {
+  std::vector<std::string> jobs;
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("problems"))) {
+    if (entry.path().extension() != ".json") continue;
+    const Json doc = load_json_file(entry.path().string());
+    if (doc.is_object() && doc.contains("design")) jobs.push_back(entry.path().filename().string());
+  }
+  std::sort(jobs.begin(), jobs.end());
+  if (smallest_when_sanitized && kSanitized)
+    std::erase_if(jobs, [](const std::string& name) {
+      return name != "sys_h_full.json" && name != "sys_h_kinematic.json" &&
+             name != "sys_h_kinematic_grid.json";
+    });
+  return jobs;
 }
 
 }  // namespace limbmatch::test

@@ -167,10 +167,8 @@ py::array_t<bool> locked_column(Samples samples) {
   return a;
 }
 
-// The samples as the keys of the JSON document (sample_json), one array
-// each: (n,) for numbers, (n, 2) for the vectors, bool for locked.
-py::dict samples_dict(Samples s) {
-  py::dict d;
+// The columns of one number per sample, common to the document and the CSV.
+void add_scalar_columns(py::dict& d, Samples s) {
   d["t"] = column(s, [](const Sample& x) { return x.t; });
   d["hip"] = column(s, [](const Sample& x) { return x.state.theta1; });
   d["knee"] = column(s, [](const Sample& x) { return x.state.knee(); });
@@ -182,6 +180,13 @@ py::dict samples_dict(Samples s) {
   d["knee_acc"] = column(s, [](const Sample& x) { return x.knee_acc(); });
   d["shank_acc"] = column(s, [](const Sample& x) { return x.phi_acc; });
   d["energy"] = column(s, [](const Sample& x) { return x.energy; });
+}
+
+// The samples as the keys of the JSON document (sample_json), one array
+// each: (n,) for numbers, (n, 2) for the vectors, bool for locked.
+py::dict samples_dict(Samples s) {
+  py::dict d;
+  add_scalar_columns(d, s);
   d["hip_force"] = pair_column(s, [](const Sample& x) { return x.forces.hip; });
   d["knee_force"] = pair_column(s, [](const Sample& x) { return x.forces.knee; });
   d["hip_force_link"] = pair_column(s, [](const Sample& x) { return x.forces.hip_link; });
@@ -196,17 +201,7 @@ py::dict samples_dict(Samples s) {
 py::object samples_frame(Samples s) {
   const py::module_ pandas = py::module_::import("pandas");
   py::dict d;
-  d["t"] = column(s, [](const Sample& x) { return x.t; });
-  d["hip"] = column(s, [](const Sample& x) { return x.state.theta1; });
-  d["knee"] = column(s, [](const Sample& x) { return x.state.knee(); });
-  d["shank"] = column(s, [](const Sample& x) { return x.state.phi; });
-  d["hip_rate"] = column(s, [](const Sample& x) { return x.state.theta1_rate; });
-  d["knee_rate"] = column(s, [](const Sample& x) { return x.state.knee_rate(); });
-  d["shank_rate"] = column(s, [](const Sample& x) { return x.state.phi_rate; });
-  d["hip_acc"] = column(s, [](const Sample& x) { return x.theta1_acc; });
-  d["knee_acc"] = column(s, [](const Sample& x) { return x.knee_acc(); });
-  d["shank_acc"] = column(s, [](const Sample& x) { return x.phi_acc; });
-  d["energy"] = column(s, [](const Sample& x) { return x.energy; });
+  add_scalar_columns(d, s);
   d["hip_force_x"] = column(s, [](const Sample& x) { return x.forces.hip.x(); });
   d["hip_force_y"] = column(s, [](const Sample& x) { return x.forces.hip.y(); });
   d["knee_force_x"] = column(s, [](const Sample& x) { return x.forces.knee.x(); });
