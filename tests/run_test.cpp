@@ -212,6 +212,27 @@ TEST(RunJob, StreamedResultsAreTheWholeDocument) {
   EXPECT_EQ(whole["search"]["pareto"].size(), r.summary.pareto.size());
 }
 
+// The results.json a run writes is write_results_json's text, byte for byte
+// (the run writes it from the document it also gives the report).
+TEST(RunJob, WrittenResultsAreTheStreamedDocument) {
+  Job job = sys_h_job();
+  job.search.refine.starts = 1;
+  job.output.trajectories = false;
+  const std::string dir = test::fresh_dir("run_job", "written");
+  RunOptions options;
+  options.output_dir = dir;
+  const RunReport r = run_job(job, options);
+  ASSERT_FALSE(r.cancelled);
+  // The file was written before the write phase finished.
+  RunReport at_write = r;
+  ASSERT_EQ(at_write.finished.back(), "write");
+  at_write.finished.pop_back();
+  std::ostringstream streamed;
+  write_results_json(streamed, job, at_write);
+  EXPECT_EQ(test::read_file(dir + "/results.json"), streamed.str());
+  std::filesystem::remove_all(dir);
+}
+
 // The search document: the summary with its Pareto set streamed, `threads`,
 // and `refine` per objective.
 TEST(RunJob, SearchDocumentIsTheSummaryAndTheSolves) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 
 #include <unistd.h>
@@ -367,9 +368,11 @@ std::vector<std::string> write_results(const Job& job, const RunReport& report,
     }
   }
   // One document, both for results.json and the report (which reads it as
-  // `limbmatch report` reads the file).
+  // `limbmatch report` reads the file): built once, and written from the
+  // tree by nlohmann's stream serializer, which gives dump(2)'s text (the
+  // same as write_results_json, tests/run_test.cpp) without a second copy.
   const Json results = results_json(job, report);
-  set.add("results.json", [&](std::ostream& os) { write_results_json(os, job, report); });
+  set.add("results.json", [&](std::ostream& os) { os << std::setw(2) << results << '\n'; });
   step();
   set.add(kReportName, report_html(results, swings));
   step();
