@@ -1,7 +1,6 @@
 #include "limbmatch/verify/verify.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -132,7 +131,7 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
     SimResult result;
   };
   tbb::enumerable_thread_specific<Worker> workers;
-  std::atomic<std::size_t> done{0};
+  std::size_t done = 0;  // designs judged (under progress_mutex)
   std::mutex progress_mutex;
   tbb::task_arena arena(resolve_threads(options.threads).used);
   arena.execute([&] {
@@ -152,10 +151,11 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
         return;
       }
       out[i] = judge(comparisons, level, options.thresholds);
-      const std::size_t now = ++done;
       if (options.progress) {
+        // Counted under the lock that serialises the calls, so the
+        // fractions reach the sink in increasing order.
         std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(static_cast<double>(now) / static_cast<double>(designs.size()));
+        options.progress(static_cast<double>(++done) / static_cast<double>(designs.size()));
       }
     });
   });
