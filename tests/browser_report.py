@@ -1,95 +1,105 @@
 #!/usr/bin/python3
-"""Loads DIR/report.html in headless Chromium from disk, the network cut off,
-and checks what a reader would see: every plot drew marks (SVG mark groups
-with shapes in each figure's div of the dumped DOM), no script error was
-recorded (the page's data-errors), every vegaEmbed promise resolved
-(data-rendered = the number of figures) and a screenshot that is not one
-colour. Exit 0 if so, 1 with the problems on stderr, 77 if there is no
-chromium. `--time` prints the seconds Chromium took."""
+"""Loads DIR/report.html in headless Chromium from disk, the network cut off
+(tests/chromium_pipe.py), waits until the page says every plot has drawn
+(data-rendered on <html>, set when every vegaEmbed promise resolved) and
+checks what a reader would see: every plot drew marks (items of its Vega
+scene graph, and SVG paths or inked canvas pixels in its div), no script
+error (the page's own record and Chromium's console and exceptions), a
+screenshot that is not one colour. One browser serves every DIR given.
+Exit 0 if so, 1 with the problems on stderr, 77 if there is no chromium.
+`--time` prints the milliseconds from navigation to every plot drawn, as
+the page measured them (performance.now()), and the page's own split."""
+import io
 import json
 import os
-import re
-import shutil
-import subprocess
 import sys
-import tempfile
-import time
 
 import matplotlib.image
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import chromium_pipe  # noqa: E402
 
-def chromium():
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name):
-            return shutil.which(name)
-    return None
+# Per figure: its Vega scene graph's mark items (axes, legends and titles
+# left out), the SVG paths in its div and, for a canvas, the pixels drawn.
+FIGURE_STATE = r"""
+(function () {
+  function items(mark) {
+    if (!mark || !mark.items) return 0;
+    if (mark.marktype === 'group')
+      return mark.items.reduce(function (n, g) {
+        return n + (g.items || []).reduce(function (m, child) { return m + items(child); }, 0);
+      }, 0);
+    return mark.role === 'mark' ? mark.items.length : 0;
+  }
+  return (window.limbmatchViews || []).map(function (v) {
+    var div = document.getElementById('fig-' + v.name), canvas = div.querySelector('canvas'), ink = 0;
+    if (canvas) {
+      var c = canvas.getContext('2d'), px = c.getImageData(0, 0, canvas.width, canvas.height).data;
+      for (var i = 0; i < px.length; i += 4) if (px[i + 3] > 0 && (px[i] < 250 || px[i + 1] < 250 || px[i + 2] < 250)) ++ink;
+    }
+    return {name: v.name, marks: items(v.view.scenegraph().root), paths: div.querySelectorAll('svg path').length,
+            canvas: !!canvas, ink: ink};
+  });
+})()
+"""
+
+RENDERED = ("(function () { var h = document.documentElement;"
+            " return h.getAttribute('data-rendered') || (h.getAttribute('data-errors') !== '0' && 'errors'); })()")
+
+
+def figures_of(page):
+    text = open(page, encoding="utf-8").read()
+    start = text.index('<script type="application/json" id="limbmatch-data">')
+    start = text.index(">", start) + 1
+    return json.loads(text[start:text.index("</script>", start)])["figures"]
 
 
 def check(browser, directory, show_time):
     page = os.path.abspath(os.path.join(directory, "report.html"))
     problems = []
-    with tempfile.TemporaryDirectory() as tmp:
-        shot = os.path.join(tmp, "shot.png")
-        cmd = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-               "--disable-extensions", "--disable-background-networking", "--disable-sync",
-               "--disable-component-update", "--disable-default-apps", "--mute-audio",
-               # No network: every name resolves to nothing, and any request goes
-               # to a proxy that is not there.
-               "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9",
-               "--user-data-dir=" + os.path.join(tmp, "profile"), "--window-size=1280,2400",
-               "--virtual-time-budget=2000", "--screenshot=" + shot, "--dump-dom",
-               "file://" + page]
-        start = time.monotonic()
-        run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-        seconds = time.monotonic() - start
-        dom = run.stdout
-        if show_time:
-            print(f"{page}: chromium {seconds:.2f} s")
-        if run.returncode != 0 or not dom:
-            return [f"chromium exited {run.returncode}: {run.stderr[-2000:]}"]
-        html = re.search(r"<html[^>]*>", dom).group(0)
-        attr = lambda name: (re.search(name + r'="([^"]*)"', html) or [None, None])[1]  # noqa: E731
-        data = open(page, encoding="utf-8").read()
-        figures = json.loads(re.search(r'<script type="application/json" id="limbmatch-data">(.*?)</script>',
-                                       data, re.S).group(1))["figures"]
-        if attr("data-errors") != "0":
-            problems.append(f"script errors: {attr('data-error-text')}")
-        if attr("data-rendered") != str(len(figures)):
-            problems.append(f"data-rendered={attr('data-rendered')}, {len(figures)} figures")
-        # Each figure's div, up to the next figure's.
-        for f in figures:
-            at = dom.find(f'id="fig-{f["name"]}"')
-            if at < 0:
-                problems.append(f"figure {f['name']}: no div in the DOM")
-                continue
-            end = dom.find('class="figure"', at)
-            part = dom[at:end if end > 0 else len(dom)]
-            marks = len(re.findall(r'class="mark-(?:line|symbol|rule|rect|area|text)', part))
-            shapes = len(re.findall(r"<path", part))
-            if "<svg" not in part or marks == 0 or shapes == 0:
-                problems.append(f"figure {f['name']}: {marks} mark groups, {shapes} paths")
-        if not os.path.exists(shot):
-            problems.append("no screenshot")
-        else:
-            img = matplotlib.image.imread(shot)
-            colours = {tuple(p) for p in img[::7, ::7].reshape(-1, img.shape[-1])[:, :3].tolist()}
-            if len(colours) < 16:
-                problems.append(f"screenshot has {len(colours)} colours")
+    figures = figures_of(page)
+    session = browser.open("file://" + page)
+    rendered = browser.wait_for(session, RENDERED, timeout=120)
+    attr = lambda name: browser.evaluate(session, f"document.documentElement.getAttribute('{name}')")  # noqa: E731
+    if show_time:
+        timing = json.loads(attr("data-timing") or "{}")
+        print(f"{page}: rendered in {attr('data-render-ms')} ms " + json.dumps(timing))
+    if rendered != str(len(figures)):
+        problems.append(f"data-rendered={rendered}, {len(figures)} figures")
+    if attr("data-errors") != "0":
+        problems.append(f"script errors: {attr('data-error-text')}")
+    problems += [f"chromium: {e}" for e in browser.errors()]
+    state = {s["name"]: s for s in browser.evaluate(session, FIGURE_STATE) or []}
+    for f in figures:
+        s = state.get(f["name"])
+        if s is None:
+            problems.append(f"figure {f['name']}: no view")
+        elif s["marks"] == 0 or (s["paths"] == 0 and s["ink"] == 0):
+            problems.append(f"figure {f['name']}: {s['marks']} marks, {s['paths']} SVG paths, "
+                            f"{s['ink']} canvas pixels drawn")
+    img = matplotlib.image.imread(io.BytesIO(browser.screenshot(session)), format="png")
+    colours = {tuple(p) for p in img[::7, ::7].reshape(-1, img.shape[-1])[:, :3].tolist()}
+    if len(colours) < 16:
+        problems.append(f"screenshot has {len(colours)} colours")
+    browser.send("Target.closeTarget", {"targetId": browser.send("Target.getTargetInfo", session=session)
+                                        ["targetInfo"]["targetId"]})
+    browser.events.clear()
     return problems
 
 
 def main(args):
     show_time = "--time" in args
     dirs = [a for a in args if a != "--time"]
-    browser = chromium()
-    if browser is None:
+    binary = chromium_pipe.find_chromium()
+    if binary is None:
         print("no chromium", file=sys.stderr)
         return 77
     failed = False
-    for d in dirs:
-        for p in check(browser, d, show_time):
-            print(f"{d}/report.html: {p}", file=sys.stderr)
-            failed = True
+    with chromium_pipe.Chromium(binary) as browser:
+        for d in dirs:
+            for p in check(browser, d, show_time):
+                print(f"{d}/report.html: {p}", file=sys.stderr)
+                failed = True
     return 1 if failed else 0
 
 

@@ -6,6 +6,7 @@ embedded data equal to those of results.json, the plots' data equal to the
 CSVs' samples. Exit 0 if it holds, 1 with every problem on stderr if not."""
 import csv
 import html.parser
+import io
 import json
 import math
 import pathlib
@@ -26,6 +27,7 @@ class Page(html.parser.HTMLParser):
         self.scripts = []  # (attrs, text)
         self.classes = {}  # class -> count
         self.rows = {}  # table id -> [[(attrs, text)...]...]
+        self.row_attrs = {}  # table id -> [<tr>'s attrs...]
         self._table = None
 
     def handle_starttag(self, tag, attrs):
@@ -43,6 +45,7 @@ class Page(html.parser.HTMLParser):
             self.rows[self._table] = []
         if tag == "tr" and self._table is not None:
             self.rows[self._table].append([])
+            self.row_attrs.setdefault(self._table, []).append(a)
         if tag in VOID:
             self.stack.pop()
 
@@ -82,6 +85,19 @@ def g4(x):
 
 def plotted(x):
     return float("%.6g" % x)
+
+
+# report.hpp's limits.
+MAX_CURVE_POINTS, MAX_SOLUTIONS, MAX_SVG_POINTS, PAGE_ROWS = 200, 4000, 1000, 25
+
+
+def curve_points(n):
+    """The samples a curve plots (report.cpp's curve_points): every k-th, the last kept."""
+    step = 1 if n <= MAX_CURVE_POINTS - 1 else math.ceil(n / (MAX_CURVE_POINTS - 1))
+    out = list(range(0, n, step))
+    if out and out[-1] != n - 1:
+        out.append(n - 1)
+    return out
 
 
 def near(a, b):
@@ -161,8 +177,9 @@ def main(directory):
             with open(d / f"trajectory_reference_scenario{k}.csv") as fh:
                 samples = list(csv.DictReader(fh))
             expect(len(ref) > 0, f"scenario {k}: no reference rows")
-            step = max(1, math.ceil(len(samples) / 1000))
-            for r, row in zip(ref, samples[::step]):
+            shown = curve_points(len(samples))
+            expect(len(ref) == len(shown), f"scenario {k}: {len(ref)} reference rows, {len(shown)} samples to plot")
+            for r, row in zip(ref, [samples[i] for i in shown]):
                 want = (plotted(float(row["t"])), plotted(float(row["hip"]) * 180 / math.pi),
                         plotted(math.hypot(float(row["hip_force_x"]), float(row["hip_force_y"]))))
                 got = (r["t"], r["hip"], r["hip_force"])
@@ -173,21 +190,62 @@ def main(directory):
             expect(events == [e["t"] for e in results["reference_swings"][k]["events"]], f"scenario {k} events")
             for title in ("time t [s]", "hip angle θ1 [deg]", "knee flexion κ [deg]", "[N]"):
                 expect(title in spec, f"{f['name']}: no axis {title}")
-        if f["name"] == "design_space":
-            expect("total mass [kg]" in spec and "M1/M2 [-]" in spec, "design space axes")
-            pts = f["spec"]["data"]["values"]
+        if f["name"] in ("design_space", "lambda"):
+            if f["name"] == "design_space":
+                expect("total mass [kg]" in spec and "M1/M2 [-]" in spec, "design space axes")
+            else:
+                expect("total mass [kg]" in spec and "lambda [-]" in spec, "lambda axes")
+            solutions, marked = f["spec"]["layer"]
+            pts = marked["data"]["values"]
             expect(sum(1 for p in pts if p["set"] == "Pareto set") == len(search["pareto"]), "Pareto points")
-            expect(sum(1 for p in pts if p["set"].startswith("solutions")) == min(len(search["sample"]), 4000),
-                   "solution points")
+            # The solutions (inline CSV): every k-th of the sample, as results.json has them.
+            sample = search["sample"]
+            step = 1 if len(sample) <= MAX_SOLUTIONS else math.ceil(len(sample) / MAX_SOLUTIONS)
+            rows = list(csv.DictReader(io.StringIO(solutions["data"]["values"])))
+            expect(len(rows) == len(range(0, len(sample), step)), f"{len(rows)} solution points")
+            for row, want in zip(rows, sample[::step]):
+                got = tuple(float(row[k]) for k in ("total_mass", "mass_ratio", "lambda"))
+                if got != tuple(plotted(want[k]) for k in ("total_mass", "mass_ratio", "lambda")):
+                    problems.append(f"{f['name']}: solution {got} != results.json's {want.get('index', want)}")
+                    break
+            legend = f"solutions ({len(rows)} of {search['solutions']})"
+            expect(legend in spec, f"{f['name']}: no legend entry {legend!r}")
+            if len(rows) < search["solutions"]:
+                expect(f"{len(rows)} of the {search['solutions']} solutions" in f["title"], f"{f['name']}: count")
+            expect(f["renderer"] == ("canvas" if len(rows) > MAX_SVG_POINTS else "svg"), f"{f['name']} renderer")
 
-    # Tables: every design (the first 500), its figures as in results.json.
+    # Tables: the page's data holds every row's cells (HTML), the page's
+    # HTML the first page of them.
+    table_rows = {}
+    for table in ("designs-table", "pareto-table"):
+        cells = data["tables"][table]
+        part = Page()
+        part.feed(f'<table id="{table}"><tbody>' + "".join(f"<tr>{r}</tr>" for r in cells) + "</tbody></table>")
+        part.close()
+        problems.extend(f"{table} rows: {p}" for p in part.problems)
+        table_rows[table] = [page.rows[table][0]] + part.rows[table]
+        expect(page.rows[table][1:] == part.rows[table][:PAGE_ROWS], f"{table}: the HTML's rows are not the first page")
+    # Every design (the first 500), its figures as in results.json: the
+    # variables, coefficients and every matched coefficient's residual.
+    page.rows = table_rows
     rows = page.rows["designs-table"][1:]
     expect(len(rows) == min(500, len(results["designs"])), f"{len(rows)} design rows")
+    header = [t for _, t in page.rows["designs-table"][0]]
+    level = search["level"]
+    matched = {"kinematic": "abdefh", "similar": "abdefh", "full": "abdefhks"}.get(level, "abdefhks")
+    expect([h for h in header if h.startswith("residual ")] == [f"residual {c}" for c in matched],
+           f"residual columns {header}")
     for row, design in zip(rows, results["designs"]):
         expect(row[0][1] == design["label"], f"row {row[0][1]} != {design['label']}")
-        header = [t for _, t in page.rows["designs-table"][0]]
-        mass = row[header.index("total mass [kg]")][0]
-        expect(float(mass["data-v"]) == design["total_mass"], f"{design['label']} total mass")
+        shown = {h: a.get("data-v") for h, (a, _) in zip(header, row)}
+        want = {"total mass [kg]": design["total_mass"], "max residual": design["max_residual"]}
+        want.update({k: v for k, v in design["variables"].items()})
+        want.update({c: design["coefficients"][c] for c in "abdefhks"})
+        want.update({f"residual {c}": design["residuals"][c] for c in matched})
+        for h, v in want.items():
+            if shown.get(h) is None or float(shown[h]) != v:
+                problems.append(f"{design['label']} {h}: shown {shown.get(h)}, results.json {v}")
+
     # The Pareto table shows designs equal to 1e-9 once.
     distinct = []
     for p in search["pareto"]:
@@ -196,6 +254,13 @@ def main(directory):
             distinct.append(p)
     expect(len(page.rows["pareto-table"]) - 1 == min(500, len(distinct)),
            f"{len(page.rows['pareto-table']) - 1} Pareto rows, {len(distinct)} distinct designs")
+    header = [t for _, t in page.rows["pareto-table"][0]]
+    for row, want in zip(page.rows["pareto-table"][1:], distinct):
+        shown = {h: a.get("data-v") for h, (a, _) in zip(header, row)}
+        for h, v in [("total mass [kg]", want["total_mass"]), ("max residual", want["max_residual"])] + \
+                list(want["variables"].items()):
+            if shown.get(h) is None or float(shown[h]) != v:
+                problems.append(f"Pareto row {shown.get('#')} {h}: shown {shown.get(h)}, results.json {v}")
 
     for p in problems:
         print(f"{d}/report.html: {p}", file=sys.stderr)

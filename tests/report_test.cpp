@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -103,15 +104,23 @@ TEST(Report, StaysSmallForAHundredThousandSolutions) {
   results["search"]["solutions"] = 100000;
   const std::string html = report_html(results, trajectories);
   EXPECT_LT(html.size(), 5u << 20);
-  // The solutions are thinned by stride to at most kReportMaxSolutionPoints.
+  // The solutions are thinned by stride to at most kReportMaxSolutionPoints
+  // (inline CSV, a header line and a line each), drawn on a canvas, and the
+  // plot's title says how many of how many it shows.
+  std::size_t design_spaces = 0;
   for (const ReportFigure& f : report_figures(results, trajectories))
     if (f.name == "design_space") {
-      std::size_t solutions = 0;
-      for (const Json& v : f.spec["data"]["values"])
-        solutions += v["set"].get<std::string>().rfind("solutions", 0) == 0 ? 1 : 0;
+      ++design_spaces;
+      const std::string csv = f.spec["layer"][0]["data"]["values"].get<std::string>();
+      const auto solutions = static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')) - 1;
       EXPECT_LE(solutions, kReportMaxSolutionPoints);
       EXPECT_GE(solutions, kReportMaxSolutionPoints / 2);
+      EXPECT_EQ(f.renderer, "canvas");
+      EXPECT_NE(f.title.find(std::to_string(solutions) + " of the 100000 solutions"), std::string::npos) << f.title;
     }
+  EXPECT_EQ(design_spaces, 1u);
+  // The tables: the first page in the HTML, every row in the page's data.
+  EXPECT_EQ(html.find("<tr hidden"), std::string::npos);
   fs::remove_all(small_run());
 }
 

@@ -1,10 +1,26 @@
 #!/usr/bin/python3
-"""report.html of a job with more than 1e5 solutions: its size and the time
-headless Chromium takes to load and draw it (not asserted; the figures to
-quote). Sys H's kinematic job on a 0.01 m grid (about 2.2e5 solutions), its
+"""report.html of a job with more than 1e5 solutions: its size and how long
+headless Chromium takes to draw it (not asserted; the figures to quote).
+Sys H's kinematic job on a 0.01 m grid (about 2.2e5 solutions), its
 search.sample raised to 1e5 so that results.json carries 1e5 solutions, no
-refinement. Usage: benchmarks/report/report_1e5.py BUILD/limbmatch [RUNS]"""
+refinement.
+
+The time is the page's own: performance.now() when every plot has drawn
+(the page's data-render-ms, from navigation start, so HTML parsing and the
+scripts' evaluation are in it), each run in a fresh Chromium over the
+DevTools pipe (tests/chromium_pipe.py). Also: where that time goes (the
+page's data-timing), the load average around the runs, and with --profile
+Chromium's CPU profile of one more load, self time by function. The
+renderer's main-thread CPU time (DevTools Performance.getMetrics:
+TaskDuration, of it script, layout, style) says what the page costs when
+the machine is shared and the wall time says how long a reader waits.
+
+Usage: benchmarks/report/report_1e5.py BUILD/limbmatch [RUNS] [--dir DIR] [--profile]
+(--dir keeps the run's results directory there and reuses it when it holds
+results.json; the page is rebuilt by `limbmatch report` either way)."""
+import collections
 import json
+import os
 import pathlib
 import statistics
 import subprocess
@@ -13,40 +29,110 @@ import tempfile
 import time
 
 root = pathlib.Path(__file__).resolve().parents[2]
-limbmatch = sys.argv[1] if len(sys.argv) > 1 else str(root / "build" / "limbmatch")
-runs = int(sys.argv[2]) if len(sys.argv) > 2 else 3
+sys.path.insert(0, str(root / "tests"))
+import chromium_pipe  # noqa: E402
 
-job = json.load(open(root / "problems" / "sys_h_kinematic.json"))
-job["search"]["position_step"] = 0.01
-job["search"]["sample"] = 100000
-job["refine"] = {"enabled": False}
+args = sys.argv[1:]
+profile = "--profile" in args
+keep = None
+if "--dir" in args:
+    keep = pathlib.Path(args[args.index("--dir") + 1])
+    del args[args.index("--dir"):args.index("--dir") + 2]
+args = [a for a in args if a != "--profile"]
+limbmatch = args[0] if args else str(root / "build" / "limbmatch")
+runs = int(args[1]) if len(args) > 1 else 5
 
-with tempfile.TemporaryDirectory() as tmp:
-    job_path, out = pathlib.Path(tmp) / "job.json", pathlib.Path(tmp) / "out"
-    json.dump(job, open(job_path, "w"))
-    start = time.monotonic()
-    subprocess.run([limbmatch, "run", str(job_path), "--out", str(out), "--quiet"], check=True)
-    run_seconds = time.monotonic() - start
-    results = json.load(open(out / "results.json"))
-    rebuild = []
-    for _ in range(runs):
+RENDERED = "document.documentElement.getAttribute('data-rendered')"
+
+
+def load_once(binary, page, with_profile=False):
+    with chromium_pipe.Chromium(binary) as browser:
+        session = browser.open("about:blank")
+        if with_profile:
+            browser.send("Profiler.enable", session=session)
+            browser.send("Profiler.setSamplingInterval", {"interval": 500}, session=session)
+            browser.send("Profiler.start", session=session)
+        cpu_before = browser.cpu_seconds()
         start = time.monotonic()
-        subprocess.run([limbmatch, "report", str(out)], check=True, capture_output=True)
-        rebuild.append(time.monotonic() - start)
-    browser = []
-    for _ in range(runs):
-        r = subprocess.run(["/usr/bin/python3", str(root / "tests" / "browser_report.py"), "--time", str(out)],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit(f"the browser check failed: {r.stderr}")
-        browser.append(float(r.stdout.split("chromium ")[1].split(" s")[0]))
-    print(json.dumps({
-        "solutions": results["search"]["solutions"],
-        "sample": len(results["search"]["sample"]),
-        "results_json_bytes": (out / "results.json").stat().st_size,
-        "report_bytes": (out / "report.html").stat().st_size,
-        "run_seconds": round(run_seconds, 2),
-        "limbmatch_report_seconds_median": round(statistics.median(rebuild), 2),
-        "chromium_seconds_median": round(statistics.median(browser), 2),
-        "chromium_seconds": [round(b, 2) for b in browser],
-    }, indent=2))
+        browser.send("Page.navigate", {"url": "file://" + str(page)}, session=session)
+        # performance.now() as the poll sees it: the older pages record no time of their own.
+        seen = browser.wait_for(session, RENDERED + " && performance.now()", timeout=300, poll=0.01)
+        wall = time.monotonic() - start
+        h = lambda name: browser.evaluate(session, f"document.documentElement.getAttribute('{name}')")  # noqa: E731
+        out = {"render_ms": float(h("data-render-ms") or seen or "nan"), "wall_s": wall,
+               "rendered": h("data-rendered"), "errors": h("data-errors"),
+               "timing": json.loads(h("data-timing") or "{}")}
+        # The CPU time the load took, by process kind [s]: the work, whatever the load.
+        cpu_after = browser.cpu_seconds()
+        out["cpu_s"] = {k: round(v - cpu_before.get(k, 0.0), 2) for k, v in cpu_after.items()}
+        if with_profile:
+            out["profile"] = browser.send("Profiler.stop", session=session)["profile"]
+        return out
+
+
+def self_time(profile_json, top=25):
+    """Self time (ms) by function and script, from the sampled CPU profile."""
+    nodes = {n["id"]: n for n in profile_json["nodes"]}
+    deltas = profile_json["timeDeltas"]
+    by = collections.Counter()
+    for sample, dt in zip(profile_json["samples"], deltas[1:] + [0]):
+        f = nodes[sample]["callFrame"]
+        url = f["url"].rsplit("/", 1)[-1][:30]
+        by[f"{f['functionName'] or '(anonymous)'} {url}:{f['lineNumber']}"] += dt / 1000.0
+    return [(k, round(v, 1)) for k, v in by.most_common(top)]
+
+
+def main():
+    binary = chromium_pipe.find_chromium()
+    if binary is None:
+        sys.exit("no chromium")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = keep or pathlib.Path(tmp) / "out"
+        run_seconds = None
+        if not (out / "results.json").exists():
+            job = json.load(open(root / "problems" / "sys_h_kinematic.json"))
+            job["search"]["position_step"] = 0.01
+            job["search"]["sample"] = 100000
+            job["refine"] = {"enabled": False}
+            job_path = pathlib.Path(tmp) / "job.json"
+            json.dump(job, open(job_path, "w"))
+            start = time.monotonic()
+            subprocess.run([limbmatch, "run", str(job_path), "--out", str(out), "--quiet"], check=True)
+            run_seconds = round(time.monotonic() - start, 2)
+        results = json.load(open(out / "results.json"))
+        rebuild = []
+        for _ in range(max(1, runs // 2)):
+            start = time.monotonic()
+            subprocess.run([limbmatch, "report", str(out)], check=True, capture_output=True)
+            rebuild.append(time.monotonic() - start)
+        page = (out / "report.html").resolve()
+        load_before = os.getloadavg()
+        loads = [load_once(binary, page) for _ in range(runs)]
+        load_after = os.getloadavg()
+        bad = [x for x in loads if x["errors"] != "0" or x["rendered"] in (None, "failed")]
+        if bad:
+            sys.exit(f"the page did not draw: {bad[0]}")
+        render = [x["render_ms"] for x in loads]
+        median_run = sorted(loads, key=lambda x: x["render_ms"])[len(loads) // 2]
+        report = {
+            "solutions": results["search"]["solutions"],
+            "sample": len(results["search"]["sample"]),
+            "results_json_bytes": (out / "results.json").stat().st_size,
+            "report_bytes": page.stat().st_size,
+            "run_seconds": run_seconds,
+            "limbmatch_report_seconds_median": round(statistics.median(rebuild), 2),
+            "chromium_render_ms_median": round(statistics.median(render), 1),
+            "chromium_render_ms": [round(r) for r in render],
+            "chromium_wall_s_median": round(statistics.median(x["wall_s"] for x in loads), 2),
+            "page_timing_of_median_run": median_run["timing"],
+            "cpu_s_median": {k: round(statistics.median(x["cpu_s"].get(k, 0.0) for x in loads), 2)
+                             for k in loads[0]["cpu_s"]},
+            "load_average_before": [round(v, 2) for v in load_before],
+            "load_average_after": [round(v, 2) for v in load_after],
+        }
+        if profile:
+            report["profile_self_ms"] = self_time(load_once(binary, page, True)["profile"])
+        print(json.dumps(report, indent=2))
+
+
+main()

@@ -9,6 +9,7 @@
 
 #include "limbmatch/core/input_error.hpp"
 #include "limbmatch/io/simulation_json.hpp"
+#include "limbmatch/model/coefficients.hpp"
 
 namespace limbmatch {
 
@@ -238,6 +239,16 @@ Series plot_series(const Json& results) {
 
 std::size_t stride_for(std::size_t n, std::size_t max) { return n <= max ? 1 : (n + max - 1) / max; }
 
+// The samples a curve plots: every k-th, at most kReportMaxCurvePoints, the
+// last (where the swing ends) always among them.
+std::vector<std::size_t> curve_points(std::size_t n) {
+  std::vector<std::size_t> out;
+  const std::size_t step = stride_for(n, kReportMaxCurvePoints - 1);
+  for (std::size_t i = 0; i < n; i += step) out.push_back(i);
+  if (!out.empty() && out.back() != n - 1) out.push_back(n - 1);
+  return out;
+}
+
 // ---------------------------------------------------------------- figures
 
 Json axis(const std::string& field, const std::string& title) {
@@ -252,8 +263,7 @@ ReportFigure trajectory_figure(const Json& results, const std::vector<ReportTraj
   for (std::size_t i = 0; i < series.designs.size(); ++i)
     for (const ReportTrajectory& tr : trajectories) {
       if (tr.scenario != k || tr.design != series.designs[i]) continue;
-      const std::size_t step = stride_for(tr.samples.size(), kReportMaxCurvePoints);
-      for (std::size_t n = 0; n < tr.samples.size(); n += step) {
+      for (std::size_t n : curve_points(tr.samples.size())) {
         const Sample& s = tr.samples[n];
         values.push_back({{"design", series.names[i]},
                           {"t", plotted(s.t)},
@@ -344,8 +354,7 @@ ReportFigure swing_figure(const Json& results, const std::vector<ReportTrajector
           hi_y = std::max(hi_y, ys[p]);
         }
       }
-      const std::size_t step = stride_for(tr.samples.size(), kReportMaxCurvePoints);
-      for (std::size_t i = 0; i < tr.samples.size(); i += step)
+      for (std::size_t i : curve_points(tr.samples.size()))
         paths.push_back({{"design", series_name(design)}, {"t", plotted(tr.samples[i].t)},
                          {"x", plotted(tr.samples[i].foot.x())}, {"y", plotted(tr.samples[i].foot.y())}});
     }
@@ -394,22 +403,35 @@ ReportFigure swing_figure(const Json& results, const std::vector<ReportTrajector
   return f;
 }
 
-// The design space's points: the solutions (the run's deterministic sample,
-// thinned by stride past kReportMaxSolutionPoints), the Pareto set, the grid
-// best and refined optimum per objective, and the reference.
-Json design_space_values(const Json& results, std::string& solutions_label) {
-  Json values = Json::array();
+// The design space's solutions: the run's deterministic sample, thinned by
+// stride past kReportMaxSolutionPoints, as inline CSV (Vega reads it itself:
+// a tenth of the bytes of objects, and no key repeated per point). Sets the
+// legend's label, which says how many are shown of how many.
+Json design_space_solutions(const Json& results, std::string& label, std::size_t& shown) {
   const Json& sample = results.at("search").at("sample");
   const std::size_t step = stride_for(sample.size(), kReportMaxSolutionPoints);
-  std::size_t shown = 0;
+  std::string csv = "total_mass,mass_ratio,lambda\n";
+  csv.reserve(32 * (sample.size() / step + 1));
+  char line[96];
+  shown = 0;
   for (std::size_t i = 0; i < sample.size(); i += step, ++shown) {
     const Json& d = sample[i];
-    values.push_back({{"set", ""}, {"rank", 0}, {"label", "sample"}, {"total_mass", d.at("total_mass")},
-                      {"mass_ratio", d.at("mass_ratio")}, {"lambda", d.at("lambda")}});
+    std::snprintf(line, sizeof line, "%.6g,%.6g,%.6g\n", number(d, "total_mass"), number(d, "mass_ratio"),
+                  number(d, "lambda", 1.0));
+    csv += line;
   }
-  solutions_label = "solutions (" + std::to_string(shown) + " of " +
-                    std::to_string(results.at("search").value("solutions", std::uint64_t{0})) + ")";
-  for (Json& v : values) v["set"] = solutions_label;
+  label = "solutions (" + std::to_string(shown) + " of " +
+          std::to_string(results.at("search").value("solutions", std::uint64_t{0})) + ")";
+  return {{"values", csv},
+          {"format",
+           {{"type", "csv"},
+            {"parse", {{"total_mass", "number"}, {"mass_ratio", "number"}, {"lambda", "number"}}}}}};
+}
+
+// The marked points over the solutions: the Pareto set, the grid best and
+// refined optimum per objective, and the reference.
+Json design_space_marked(const Json& results) {
+  Json values = Json::array();
   for (const Json& d : results.at("search").at("pareto"))
     values.push_back({{"set", "Pareto set"}, {"rank", 1}, {"label", "pareto"}, {"total_mass", d.at("total_mass")},
                       {"mass_ratio", d.at("mass_ratio")}, {"lambda", d.at("lambda")}});
@@ -434,7 +456,8 @@ Json design_space_values(const Json& results, std::string& solutions_label) {
 
 ReportFigure design_space_figure(const Json& results, bool lambda) {
   std::string solutions;
-  const Json values = design_space_values(results, solutions);
+  std::size_t shown = 0;
+  const Json solution_data = design_space_solutions(results, solutions, shown);
   Json domain = {solutions, "Pareto set", "grid best"}, colours = {"#c8c8c8", "#000000", "#666666"},
        shapes = {"circle", "square", "diamond"}, sizes = {30, 60, 120};
   std::size_t i = 0;
@@ -449,33 +472,45 @@ ReportFigure design_space_figure(const Json& results, bool lambda) {
   colours.push_back(kReferenceColour);
   shapes.push_back("cross");
   sizes.push_back(280);
-  const Json set = {{"field", "set"}, {"type", "nominal"}, {"title", ""},
-                    {"scale", {{"domain", domain}, {"range", colours}}}};
   Json x = lambda ? axis("total_mass", "total mass [kg]") : axis("mass_ratio", "thigh/shank mass ratio M1/M2 [-]");
   Json y = lambda ? axis("lambda", "lambda [-]") : axis("total_mass", "total mass [kg]");
   x["scale"] = {{"zero", false}};
   y["scale"] = {{"zero", false}};
+  // One legend, its scales' domains naming every set, the solutions too.
+  Json marked = {
+      {"x", x},
+      {"y", y},
+      {"color", {{"field", "set"}, {"type", "nominal"}, {"title", ""}, {"scale", {{"domain", domain}, {"range", colours}}}}},
+      {"shape", {{"field", "set"}, {"type", "nominal"}, {"scale", {{"domain", domain}, {"range", shapes}}}}},
+      // An ordinal scale: each set its own size (a point scale would spread them).
+      {"size", {{"field", "set"}, {"type", "ordinal"}, {"sort", domain}, {"legend", nullptr},
+                {"scale", {{"type", "ordinal"}, {"domain", domain}, {"range", sizes}}}}}};
+  // The answers and the reference drawn last, over the Pareto set.
+  marked["order"] = {{"field", "rank"}, {"type", "quantitative"}, {"sort", "ascending"}};
+  marked["tooltip"] = Json::array({{{"field", "label"}}, {{"field", "total_mass"}, {"title", "total mass [kg]"}},
+                                   {{"field", "mass_ratio"}, {"title", "M1/M2"}}, {{"field", "lambda"}}});
   ReportFigure f;
   f.name = lambda ? "lambda" : "design_space";
+  const std::uint64_t solutions_count = results.at("search").value("solutions", std::uint64_t{0});
   f.title = lambda ? "Similar match: lambda against total mass"
                    : "The design space: total mass against thigh/shank mass ratio";
+  if (shown < solutions_count)
+    f.title += " (" + std::to_string(shown) + " of the " + std::to_string(solutions_count) +
+               " solutions: every k-th of the run's deterministic sample, search.sample in results.json)";
+  // Thousands of points draw on a canvas: as SVG each is a DOM element.
+  f.renderer = shown > kReportMaxSvgPoints ? "canvas" : "svg";
   f.spec = {{"$schema", "https://vega.github.io/schema/vega-lite/v6.json"},
             {"width", 560},
             {"height", 340},
-            {"data", {{"values", values}}},
-            {"mark", {{"type", "point"}, {"filled", true}, {"opacity", 0.9}}},
-            {"encoding",
-             {{"x", x},
-              {"y", y},
-              {"color", set},
-              {"shape", {{"field", "set"}, {"type", "nominal"}, {"scale", {{"domain", domain}, {"range", shapes}}}}},
-              // An ordinal scale: each set its own size (a point scale would spread them).
-              {"size", {{"field", "set"}, {"type", "ordinal"}, {"sort", domain}, {"legend", nullptr},
-                        {"scale", {{"type", "ordinal"}, {"domain", domain}, {"range", sizes}}}}},
-              // The answers and the reference drawn last, over the solutions.
-              {"order", {{"field", "rank"}, {"type", "quantitative"}, {"sort", "ascending"}}},
-              {"tooltip", Json::array({{{"field", "label"}}, {{"field", "total_mass"}, {"title", "total mass [kg]"}},
-                                       {{"field", "mass_ratio"}, {"title", "M1/M2"}}})}}}};
+            // The solutions with the legend's first entry's look as constants:
+            // no scale to run per point.
+            {"layer", Json::array({{{"data", solution_data},
+                                    {"mark", {{"type", "circle"}, {"color", colours[0]}, {"size", sizes[0]},
+                                              {"opacity", 0.9}}},
+                                    {"encoding", {{"x", x}, {"y", y}}}},
+                                   {{"data", {{"values", design_space_marked(results)}}},
+                                    {"mark", {{"type", "point"}, {"filled", true}, {"opacity", 0.9}}},
+                                    {"encoding", marked}}})}};
   return f;
 }
 
@@ -635,6 +670,19 @@ std::string cell(const Json& j) {
   return "<td>" + escape(j.is_string() ? j.get<std::string>() : j.dump()) + "</td>";
 }
 
+// A sortable table that shows kReportPageRows rows at a time: the first
+// page's rows are in the HTML, every row's cells (HTML, the first page's
+// too) in `tables[id]` of the page's data, from which the page's script
+// builds the page shown and sorts. A browser then parses and lays out 25
+// rows, not 500 (half a second of a 1e5-solution report's time).
+std::string table_html(const std::string& id, const std::string& header, const std::vector<std::string>& rows,
+                       Json& tables) {
+  std::string o = "<table class=\"sortable\" id=\"" + id + "\"><thead><tr>" + header + "</tr></thead><tbody>";
+  for (std::size_t r = 0; r < std::min(rows.size(), kReportPageRows); ++r) o += "<tr>" + rows[r] + "</tr>";
+  tables[id] = rows;
+  return o + "</tbody></table>";
+}
+
 std::vector<std::string> variable_names(const Json& results) {
   std::vector<std::string> names;
   const Json& design = results.at("job").at("design");
@@ -650,23 +698,45 @@ std::vector<std::string> variable_names(const Json& results) {
 
 constexpr const char* kCoefficients[] = {"a", "b", "d", "e", "f", "h", "k", "s"};
 
-std::string designs_table(const Json& results) {
+// The coefficients the run's match level constrains (model/coefficients.hpp);
+// every one for a level this build does not know.
+std::vector<std::size_t> matched_coefficients(const Json& results) {
+  const std::string level = results.at("search").value("level", std::string());
+  std::vector<std::size_t> out;
+  for (MatchLevel l : {MatchLevel::kinematic, MatchLevel::full, MatchLevel::similar})
+    if (to_string(l) == level) {
+      for (std::size_t i = 0; i < kCoefficientCount; ++i)
+        if (constrains(l, i)) out.push_back(i);
+      return out;
+    }
+  for (std::size_t i = 0; i < kCoefficientCount; ++i) out.push_back(i);
+  return out;
+}
+
+std::string designs_table(const Json& results, Json& tables) {
   const std::vector<std::string> vars = variable_names(results);
-  std::string o = "<table class=\"sortable\" id=\"designs-table\"><thead><tr><th>label</th><th>origin</th>";
+  std::string o = "<th>label</th><th>origin</th>";
   for (const auto& v : vars) o += "<th>" + escape(v) + "</th>";
   o += "<th>total mass [kg]</th><th>prosthesis mass [kg]</th><th>M1/M2</th><th>lambda</th>";
   for (const char* c : kCoefficients) o += std::string("<th>") + c + "</th>";
+  // Every matched coefficient's relative residual (against lambda x the
+  // reference's for similar), the largest of them after.
+  const std::vector<std::size_t> matched = matched_coefficients(results);
+  for (std::size_t i : matched) o += std::string("<th>residual ") + kCoefficients[i] + "</th>";
   o += "<th>max residual</th><th>solver</th><th>status</th><th>iterations</th><th>verified</th>"
-       "<th>max angle diff [rad]</th><th>max force diff [N]</th><th>event time diff [s]</th></tr></thead><tbody>";
+       "<th>max angle diff [rad]</th><th>max force diff [N]</th><th>event time diff [s]</th>";
+  const std::string header = std::move(o);
   const Json& designs = results.at("designs");
   const std::size_t rows = std::min(designs.size(), kReportMaxTableRows);
+  std::vector<std::string> cells;
   for (std::size_t r = 0; r < rows; ++r) {
     const Json& d = designs[r];
-    o += "<tr>" + cell(d.at("label")) + cell(d.at("origin"));
+    o = cell(d.at("label")) + cell(d.at("origin"));
     for (const auto& v : vars) o += cell(d.at("variables").value(v, Json()));
     o += cell(d.at("total_mass")) + cell(d.value("prosthesis_mass", Json())) + cell(d.at("mass_ratio")) +
          cell(d.at("lambda"));
     for (const char* c : kCoefficients) o += cell(d.at("coefficients").value(c, Json()));
+    for (std::size_t i : matched) o += cell(d.value("residuals", Json::object()).value(kCoefficients[i], Json()));
     o += cell(d.at("max_residual"));
     if (d.contains("solver"))
       o += cell(d["solver"].at("solver")) + cell(d["solver"].at("status")) + cell(d["solver"].at("iterations"));
@@ -683,9 +753,9 @@ std::string designs_table(const Json& results) {
     } else {
       o += "<td></td><td></td><td></td><td></td>";
     }
-    o += "</tr>";
+    cells.push_back(std::move(o));
   }
-  o += "</tbody></table>";
+  o = table_html("designs-table", header, cells, tables);
   if (rows < designs.size())
     o += "<p class=\"note\">The first " + std::to_string(rows) + " of " + std::to_string(designs.size()) +
          " designs; results.json and designs.csv hold them all.</p>";
@@ -702,7 +772,7 @@ bool same_design(const Json& a, const Json& b, const std::vector<std::string>& v
 
 // The Pareto set by total mass, designs equal to 1e-9 shown once (with how
 // many there were).
-std::string pareto_table(const Json& results) {
+std::string pareto_table(const Json& results, Json& tables) {
   const std::vector<std::string> vars = variable_names(results);
   const Json& pareto = results.at("search").at("pareto");
   std::vector<std::pair<const Json*, std::size_t>> rows;
@@ -718,18 +788,20 @@ std::string pareto_table(const Json& results) {
       }
     if (!merged) rows.push_back({&d, 1});
   }
-  std::string o = "<table class=\"sortable\" id=\"pareto-table\"><thead><tr><th>#</th>";
-  for (const auto& v : vars) o += "<th>" + escape(v) + "</th>";
-  o += "<th>total mass [kg]</th><th>M1/M2</th><th>lambda</th><th>max residual</th><th>copies</th></tr></thead><tbody>";
+  std::string header = "<th>#</th>";
+  for (const auto& v : vars) header += "<th>" + escape(v) + "</th>";
+  header += "<th>total mass [kg]</th><th>M1/M2</th><th>lambda</th><th>max residual</th><th>copies</th>";
   const std::size_t shown = std::min(rows.size(), kReportMaxTableRows);
+  std::vector<std::string> cells;
   for (std::size_t r = 0; r < shown; ++r) {
     const Json& d = *rows[r].first;
-    o += "<tr>" + cell(double(r));
-    for (const auto& v : vars) o += cell(d.at("variables").value(v, Json()));
-    o += cell(d.at("total_mass")) + cell(d.at("mass_ratio")) + cell(d.at("lambda")) + cell(d.at("max_residual")) +
-         cell(double(rows[r].second)) + "</tr>";
+    std::string c = cell(double(r));
+    for (const auto& v : vars) c += cell(d.at("variables").value(v, Json()));
+    c += cell(d.at("total_mass")) + cell(d.at("mass_ratio")) + cell(d.at("lambda")) + cell(d.at("max_residual")) +
+         cell(double(rows[r].second));
+    cells.push_back(std::move(c));
   }
-  o += "</tbody></table><p class=\"note\">" + std::to_string(rows.size()) + " distinct of " +
+  std::string o = table_html("pareto-table", header, cells, tables) + "<p class=\"note\">" + std::to_string(rows.size()) + " distinct of " +
        std::to_string(pareto.size()) + " reported Pareto designs (" +
        std::to_string(results.at("search").value("pareto_count", std::uint64_t{0})) +
        " non-dominated in all); designs equal to 1e-9 are shown once." +
@@ -747,7 +819,8 @@ h1{font-size:1.5em}h2{border-bottom:1px solid #aaa;margin-top:2em}
 table{border-collapse:collapse;font-size:.8em;margin:.5em 0}
 th,td{border:1px solid #ccc;padding:2px 5px;text-align:right}td:first-child,th:first-child{text-align:left}
 th{background:#eee;cursor:pointer;position:sticky;top:0}
-.tablewrap{max-height:32em;overflow:auto}
+.tablewrap{max-height:40em;overflow:auto}.pager{font-size:.85em;margin:.2em 0 1em}.pager button{margin-right:.5em}
+#tables{content-visibility:auto;contain-intrinsic-size:auto 1400px}
 .figure{margin:1em 0}
 dl.summary dt{font-weight:bold;float:left;clear:left;width:11em}dl.summary dd{margin-left:12em}
 )css";
@@ -766,29 +839,74 @@ window.addEventListener('unhandledrejection', function (e) { limbmatchError(e.re
 (function () { var err = console.error; console.error = function () { limbmatchError(Array.prototype.join.call(arguments, ' ')); err.apply(console, arguments); }; })();
 )js";
 
-// Embeds every plot, marks the page rendered once all have drawn, and makes
-// the tables sortable (click a header; again to reverse).
+// Embeds the plots one after another (each shows as soon as it has drawn),
+// marks the page rendered once all have, and makes the tables sortable
+// (click a header; again to reverse). The page keeps how long it took:
+// data-render-ms on <html> (performance.now(), from navigation start) and
+// in data-timing the moments the scripts had run and the data was read, and
+// each plot's own milliseconds.
 constexpr const char* kMain = R"js(
 (function () {
+  var html = document.documentElement, timing = {scripts_ms: performance.now()};
   var data = JSON.parse(document.getElementById('limbmatch-data').textContent);
-  var views = data.figures.map(function (f) {
-    return vegaEmbed('#fig-' + f.name, f.spec, {actions: false, renderer: 'svg'});
-  });
-  Promise.all(views).then(function () {
-    document.documentElement.setAttribute('data-rendered', String(views.length));
+  timing.data_ms = performance.now();
+  timing.figures_ms = {};
+  window.limbmatchViews = [];
+  var drawn = data.figures.reduce(function (previous, f) {
+    return previous.then(function () {
+      var start = performance.now();
+      return vegaEmbed('#fig-' + f.name, f.spec, {actions: false, renderer: f.renderer}).then(function (r) {
+        window.limbmatchViews.push({name: f.name, view: r.view});
+        timing.figures_ms[f.name] = Math.round(performance.now() - start);
+      });
+    });
+  }, Promise.resolve());
+  drawn.then(function () {
+    html.setAttribute('data-render-ms', String(Math.round(performance.now())));
+    html.setAttribute('data-timing', JSON.stringify(timing));
+    html.setAttribute('data-rendered', String(data.figures.length));
   }, function (e) {
     limbmatchError(e);
-    document.documentElement.setAttribute('data-rendered', 'failed');
+    html.setAttribute('data-rendered', 'failed');
   });
   document.querySelectorAll('table.sortable').forEach(function (table) {
+    // Every row's cells, as HTML (data.tables); the page shown is built from them.
+    var body = table.tBodies[0], size = data.page_rows, page = 0, all = data.tables[table.id], keys = null;
+    var pager = document.createElement('div');
+    pager.className = 'pager';
+    table.parentNode.parentNode.insertBefore(pager, table.parentNode.nextSibling);
+    function show(p) {
+      var n = all.length, pages = Math.max(1, Math.ceil(n / size));
+      page = Math.min(Math.max(p, 0), pages - 1);
+      body.innerHTML = all.slice(page * size, (page + 1) * size).map(function (r) { return '<tr>' + r + '</tr>'; }).join('');
+      pager.innerHTML = '';
+      if (pages === 1) return;
+      [['first', 0], ['previous', page - 1], ['next', page + 1], ['last', pages - 1]].forEach(function (b) {
+        var button = document.createElement('button');
+        button.textContent = b[0];
+        button.disabled = b[1] === page || b[1] < 0 || b[1] >= pages;
+        button.addEventListener('click', function () { show(b[1]); });
+        pager.appendChild(button);
+      });
+      pager.appendChild(document.createTextNode('rows ' + (page * size + 1) + '-' + Math.min(n, (page + 1) * size) + ' of ' + n));
+    }
+    if (all.length > size) show(0);
     table.querySelectorAll('th').forEach(function (th, col) {
       th.addEventListener('click', function () {
-        var body = table.tBodies[0], rows = Array.prototype.slice.call(body.rows);
+        // Every row's sort keys, read once, at the first click.
+        if (keys === null) {
+          var t = document.createElement('tbody');
+          t.innerHTML = all.map(function (r) { return '<tr>' + r + '</tr>'; }).join('');
+          keys = Array.prototype.map.call(t.rows, function (r, i) {
+            return {html: all[i], cells: Array.prototype.map.call(r.cells, function (c) {
+              return c.hasAttribute('data-v') ? parseFloat(c.getAttribute('data-v')) : c.textContent; })};
+          });
+        }
         var dir = th.getAttribute('data-dir') === 'up' ? -1 : 1;
         th.setAttribute('data-dir', dir === 1 ? 'up' : 'down');
-        var key = function (r) { var c = r.cells[col]; return c.hasAttribute('data-v') ? parseFloat(c.getAttribute('data-v')) : c.textContent; };
-        rows.sort(function (a, b) { var x = key(a), y = key(b); return (x < y ? -1 : x > y ? 1 : 0) * dir; });
-        rows.forEach(function (r) { body.appendChild(r); });
+        keys.sort(function (a, b) { var x = a.cells[col], y = b.cells[col]; return (x < y ? -1 : x > y ? 1 : 0) * dir; });
+        all = keys.map(function (k) { return k.html; });
+        show(0);
       });
     });
   });
@@ -921,12 +1039,18 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
   for (const ReportFigure& f : figures)
     o += "<div class=\"figure\"><h3>" + escape(f.title) + "</h3><div class=\"plot\" id=\"fig-" + f.name +
          "\"></div></div>";
+  Json tables = Json::object();
   o += "</section>\n<section id=\"tables\"><h2>Tables</h2><p class=\"note\">Click a column's header to sort by "
-       "it.</p><h3>Designs</h3><div class=\"tablewrap\">" +
-       designs_table(results) + "</div><h3>Pareto set</h3><div class=\"tablewrap\">" + pareto_table(results) +
-       "</div></section>\n";
-  Json data = {{"summary", summary_data(results)}, {"figures", Json::array()}};
-  for (const ReportFigure& f : figures) data["figures"].push_back({{"name", f.name}, {"title", f.title}, {"spec", f.spec}});
+       "it; " + std::to_string(kReportPageRows) + " rows a page, the tables at most " +
+       std::to_string(kReportMaxTableRows) + " rows (results.json and designs.csv hold every design).</p><h3>Designs</h3><div class=\"tablewrap\">" +
+       designs_table(results, tables) + "</div><h3>Pareto set</h3><div class=\"tablewrap\">" +
+       pareto_table(results, tables) + "</div></section>\n";
+  Json data = {{"summary", summary_data(results)},
+               {"page_rows", kReportPageRows},
+               {"tables", std::move(tables)},
+               {"figures", Json::array()}};
+  for (const ReportFigure& f : figures)
+    data["figures"].push_back({{"name", f.name}, {"title", f.title}, {"renderer", f.renderer}, {"spec", f.spec}});
   o += "<script type=\"application/json\" id=\"limbmatch-data\">" + script_json(data) + "</script>\n";
   o += inline_script(kMain);
   o += "</body>\n</html>\n";

@@ -20,11 +20,19 @@ namespace limbmatch {
 inline constexpr const char* kReportName = "report.html";
 
 // Down-sampling limits (by stride, so deterministic) that keep a report
-// small whatever the run's size: solutions in the design-space plot, points
-// per trajectory curve, rows per table.
+// small and quick to draw whatever the run's size: solutions in the
+// design-space plot, points per trajectory curve (200 for a plot 340 px
+// wide, a curve's last sample always kept: a browser's time grows with the
+// points, 1000 of them cost a 1e5-solution report a second of CPU), rows
+// per table.
 inline constexpr std::size_t kReportMaxSolutionPoints = 4000;
-inline constexpr std::size_t kReportMaxCurvePoints = 1000;
+inline constexpr std::size_t kReportMaxCurvePoints = 200;
 inline constexpr std::size_t kReportMaxTableRows = 500;
+// Rows a table shows at a time (the page pages through the rest).
+inline constexpr std::size_t kReportPageRows = 25;
+// A scatter plot of more points than this draws on a canvas, not as SVG
+// (one DOM element per point).
+inline constexpr std::size_t kReportMaxSvgPoints = 1000;
 
 // One swing the report plots: the reference's or an objective's answer's, in
 // one verify scenario (the file trajectory_<design>_scenario<k>.csv).
@@ -40,6 +48,7 @@ struct ReportFigure {
   std::string name;
   std::string title;
   Json spec;
+  std::string renderer = "svg";  // how the page draws it: "svg" or "canvas"
 };
 
 // The plots of a run: per verify scenario the angles and joint forces
