@@ -4,8 +4,9 @@
 (data-rendered on <html>, set when every vegaEmbed promise resolved) and
 checks what a reader would see: every plot drew marks (items of its Vega
 scene graph, and SVG paths or inked canvas pixels in its div), no script
-error (the page's own record and Chromium's console and exceptions), a
-screenshot that is not one colour. One browser serves every DIR given.
+error (the page's own record and Chromium's console and exceptions), the
+tables page and sort, a screenshot that is not one colour (taken before
+the tables are touched). One browser serves every DIR given.
 Exit 0 if so, 1 with the problems on stderr, 77 if there is no chromium.
 `--time` prints the milliseconds from navigation to every plot drawn, as
 the page measured them (performance.now()), and the page's own split."""
@@ -39,6 +40,32 @@ FIGURE_STATE = r"""
     }
     return {name: v.name, marks: items(v.view.scenegraph().root), paths: div.querySelectorAll('svg path').length,
             canvas: !!canvas, ink: ink};
+  });
+})()
+"""
+
+# Per table: the rows shown, and what paging and sorting do: the second
+# page shows the data's rows 26-50, a click on "total mass [kg]" sorts the
+# rows by it (ascending; the whole table, from its first page).
+TABLE_STATE = r"""
+(function () {
+  var data = JSON.parse(document.getElementById('limbmatch-data').textContent);
+  return Array.prototype.map.call(document.querySelectorAll('table.sortable'), function (table) {
+    var all = data.tables[table.id], body = table.tBodies[0], out = {id: table.id, rows: all.length,
+        shown: body.rows.length, page_rows: data.page_rows};
+    var next = Array.prototype.find.call(table.parentNode.nextSibling.querySelectorAll('button'),
+                                         function (b) { return b.textContent === 'next'; });
+    if (next) {
+      next.click();
+      out.second_page = body.rows.length > 0 && body.rows[0].innerHTML === all[data.page_rows];
+    }
+    var col = Array.prototype.findIndex.call(table.tHead.rows[0].cells, function (c) { return c.textContent === 'total mass [kg]'; });
+    table.tHead.rows[0].cells[col].click();
+    var masses = Array.prototype.map.call(body.rows, function (r) { return parseFloat(r.cells[col].getAttribute('data-v')); });
+    out.sorted = masses.every(function (m, i) { return i === 0 || masses[i - 1] <= m; });
+    var least = Math.min.apply(null, all.map(function (r) { return parseFloat(/data-v="([^"]*)"/.exec(r.split('</td>')[col])[1]); }));
+    out.first_is_least = masses.length === 0 || masses[0] === least;
+    return out;
   });
 })()
 """
@@ -81,6 +108,13 @@ def check(browser, directory, show_time):
     colours = {tuple(p) for p in img[::7, ::7].reshape(-1, img.shape[-1])[:, :3].tolist()}
     if len(colours) < 16:
         problems.append(f"screenshot has {len(colours)} colours")
+    for t in browser.evaluate(session, TABLE_STATE) or []:
+        if t["shown"] != min(t["rows"], t["page_rows"]):
+            problems.append(f"table {t['id']}: {t['shown']} rows shown of {t['rows']}")
+        if t["rows"] > t["page_rows"] and not t.get("second_page"):
+            problems.append(f"table {t['id']}: the second page is not the data's rows {t['page_rows'] + 1}-")
+        if not (t["sorted"] and t["first_is_least"]):
+            problems.append(f"table {t['id']}: a click on total mass does not sort by it")
     browser.send("Target.closeTarget", {"targetId": browser.send("Target.getTargetInfo", session=session)
                                         ["targetInfo"]["targetId"]})
     browser.events.clear()
