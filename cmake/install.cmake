@@ -11,6 +11,7 @@
 # which users of limbmatch::limbmatch need not have.
 #
 #   PREFIX/bin/limbmatch                          the program
+#   PREFIX/bin/limbmatch-serve                    the service (`limbmatch serve` runs it)
 #   PREFIX/include/limbmatch/LAYER/*.hpp          the public headers (+ core/version.hpp)
 #   PREFIX/lib/liblimbmatch_LAYER.a               the layers (service among them)
 #   PREFIX/lib/limbmatch/limbmatch_ipopt.so       the Ipopt backend, loaded on first use
@@ -34,7 +35,8 @@ if(LIMBMATCH_HAVE_IPOPT)
     EXPORT limbmatchTargets
     LIBRARY DESTINATION ${LIMBMATCH_IPOPT_MODULE_DIR})
 endif()
-install(TARGETS limbmatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# limbmatch runs limbmatch-serve from its own directory (`limbmatch serve`).
+install(TARGETS limbmatch limbmatch-serve RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/limbmatch
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.hpp")

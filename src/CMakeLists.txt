@@ -105,10 +105,20 @@ add_library(limbmatch::service ALIAS limbmatch_service_library)
 set_target_properties(limbmatch_service_library PROPERTIES EXPORT_NAME service)
 target_link_libraries(limbmatch_service_library INTERFACE limbmatch_library limbmatch_service)
 
+# The program. The service is a program of its own, limbmatch-serve, beside
+# it (`limbmatch serve` runs it): every other command then loads none of the
+# service's libraries (cpp-httplib, SQLite, OpenSSL, brotli), which were most
+# of the program's start-up.
 add_executable(limbmatch
   cli/main.cpp cli/coeffs.cpp cli/simulate.cpp cli/search.cpp cli/run.cpp cli/interrupt.cpp
-  cli/serve.cpp cli/report.cpp)
+  cli/serve_exec.cpp cli/report.cpp)
 target_compile_options(limbmatch PRIVATE ${LIMBMATCH_WARNINGS})
-target_link_libraries(limbmatch PRIVATE limbmatch::service CLI11::CLI11)
-# build/limbmatch, as the scripts and the documents call it.
-set_target_properties(limbmatch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(limbmatch PRIVATE limbmatch::limbmatch CLI11::CLI11)
+add_executable(limbmatch-serve cli/serve_main.cpp cli/serve.cpp)
+target_compile_options(limbmatch-serve PRIVATE ${LIMBMATCH_WARNINGS})
+target_link_libraries(limbmatch-serve PRIVATE limbmatch::service CLI11::CLI11)
+# `limbmatch serve` works wherever limbmatch is built.
+add_dependencies(limbmatch limbmatch-serve)
+# build/limbmatch and build/limbmatch-serve, as the scripts and the documents call them.
+set_target_properties(limbmatch limbmatch-serve PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

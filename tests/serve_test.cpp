@@ -607,6 +607,30 @@ TEST(Serve, KillNineThenRestartKeepsResultsAndRunsTheQueue) {
   EXPECT_TRUE(c3.Get("/v1/jobs/" + finished + "/results")->body == results);
 }
 
+// `limbmatch serve` is limbmatch-serve from limbmatch's own directory: its
+// options and help, and a clear refusal where limbmatch stands alone.
+TEST(Serve, LimbmatchServeRunsTheServiceProgramBesideIt) {
+  const auto help = run_cli("serve --help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("--max-running"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("limbmatch serve"), std::string::npos) << help.out;
+  const auto bad = run_cli("serve --port 70000 --data " + fresh_dir("bad_port"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+
+  const std::string alone = fresh_dir("alone");
+  fs::create_directories(alone);
+  const std::string copy = alone + "/limbmatch";
+  fs::copy_file(LIMBMATCH_CLI, copy);
+  fs::permissions(copy, fs::perms::owner_all);
+  const std::string err = alone + "/err";
+  const int status =
+      std::system((copy + " serve --data " + alone + "/data 2>" + err + " </dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(read_file(err).find(alone + "/limbmatch-serve"), std::string::npos) << read_file(err);
+  EXPECT_FALSE(fs::exists(alone + "/data"));
+}
+
 TEST(Serve, PythonClientPrintsTheLightestDesign) {
   Server server(fresh_dir("python"), {"--quiet"});
   const std::string out = ::testing::TempDir() + "serve_client_" + std::to_string(::getpid());

@@ -22,7 +22,15 @@ void add_modes(CLI::App& app, Action& action);
 void add_simulate(CLI::App& app, Action& action);  // src/cli/simulate.cpp
 void add_search(CLI::App& app, Action& action);    // src/cli/search.cpp
 void add_run(CLI::App& app, Action& action);       // src/cli/run.cpp: run, validate
-void add_serve(CLI::App& app, Action& action);     // src/cli/serve.cpp
+// `limbmatch serve` is the program limbmatch-serve beside limbmatch, so that
+// no other command loads the service's libraries (HTTP, SQLite, TLS):
+// add_serve() lists it in the help, run_serve() replaces this process with
+// limbmatch-serve and its arguments (src/cli/serve_exec.cpp), and
+// configure_serve() gives limbmatch-serve its options and action
+// (src/cli/serve.cpp).
+void add_serve(CLI::App& app);
+int run_serve(int argc, char** argv);
+void configure_serve(CLI::App& cmd, Action& action);
 void add_report(CLI::App& app, Action& action);    // src/cli/report.cpp
 
 // The --help footer of a subcommand: an example, the input it reads and the

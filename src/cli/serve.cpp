@@ -1,6 +1,7 @@
-// `limbmatch serve --data DIR ...`: the solver service (service/service.hpp).
-// SIGINT and SIGTERM stop it: no new requests, running jobs cancelled and
-// marked interrupted, exit 0.
+// `limbmatch serve --data DIR ...`: the solver service (service/service.hpp),
+// the options and the action of the program limbmatch-serve (serve_main.cpp),
+// which `limbmatch serve` runs (serve_exec.cpp). SIGINT and SIGTERM stop it:
+// no new requests, running jobs cancelled and marked interrupted, exit 0.
 #include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
@@ -34,38 +35,36 @@ std::string read_token(const std::string& file) {
 
 }  // namespace
 
-void add_serve(CLI::App& app, Action& action) {
+void configure_serve(CLI::App& cmd, Action& action) {
   struct Args {
     service::ServiceOptions options;
     std::string token_file;
   };
   auto args = std::make_shared<Args>();
   auto& o = args->options;
-  auto* cmd = app.add_subcommand(
-      "serve", "Run the solver service: design jobs and small calls over HTTP (README \"Service\")");
-  cmd->add_option("--data", o.data_dir, "data directory: job records and results (created)")
+  cmd.add_option("--data", o.data_dir, "data directory: job records and results (created)")
       ->required();
-  cmd->add_option("--host", o.host, "address to bind (beyond loopback needs --token-file)")
+  cmd.add_option("--host", o.host, "address to bind (beyond loopback needs --token-file)")
       ->capture_default_str();
-  cmd->add_option("--port", o.port, "port, 0 = any free one (printed on stderr)")
+  cmd.add_option("--port", o.port, "port, 0 = any free one (printed on stderr)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
-  cmd->add_option("--max-running", o.max_running, "jobs run at once, each on its share of the cores")
+  cmd.add_option("--max-running", o.max_running, "jobs run at once, each on its share of the cores")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  cmd->add_option("--max-queue", o.max_queue, "jobs waiting at most; more get 429")
+  cmd.add_option("--max-queue", o.max_queue, "jobs waiting at most; more get 429")
       ->capture_default_str();
-  cmd->add_option("--max-body-bytes", o.max_body_bytes, "largest request body; larger get 413")
+  cmd.add_option("--max-body-bytes", o.max_body_bytes, "largest request body; larger get 413")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{64} << 20));
   auto max_points = std::make_shared<double>(static_cast<double>(o.max_points));
-  cmd->add_option("--max-points", *max_points, "largest grid a job may search; larger get 422")
+  cmd.add_option("--max-points", *max_points, "largest grid a job may search; larger get 422")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1.8e19));
-  cmd->add_option("--token-file", args->token_file,
+  cmd.add_option("--token-file", args->token_file,
                   "file holding the token every request must give as Authorization: Bearer");
-  cmd->add_flag("--quiet", o.quiet, "no access log on stderr");
-  cmd->callback([&action, args, max_points] {
+  cmd.add_flag("--quiet", o.quiet, "no access log on stderr");
+  cmd.callback([&action, args, max_points] {
     action = [args, max_points] {
       service::ServiceOptions options = args->options;
       options.max_points = static_cast<std::uint64_t>(*max_points);
