@@ -1,5 +1,6 @@
-// The swing of paper 2's Sys H (2 s from toe-off, knee lock on, no surface,
-// rtol = atol = 1e-10) as benchmarks/run measures it: one trajectory per path,
+// The swing of problems/sys_h_swing.json exactly as shipped (Sys H, 2 s from
+// toe-off, knee lock on, the inelastic wall, samples every 0.01 s, rtol = atol
+// = 1e-10) as benchmarks/run measures it: one trajectory per path and stepper,
 // the right-hand-side cost per path (so evaluations x cost, the compute bound,
 // can be set beside the trajectory time), and the throughput of verified
 // swings of kinematic twins of Sys H on 1 and 2 threads.
@@ -28,12 +29,19 @@ namespace {
 
 using bench::sys_h;
 
-// The harness's swing: toe-off state of problems/sys_h_swing.json without the wall.
-Scenario swing_scenario(double tolerance, double sample_interval) {
+// problems/sys_h_swing.json as shipped, at another tolerance when asked.
+Scenario shipped_scenario(double tolerance) {
+  Scenario sc = bench::toe_off_scenario();
+  sc.tolerance = {tolerance, tolerance};
+  return sc;
+}
+
+// The verified swings' scenario: the same file's free swing (its wall
+// removed) with the final state only, as verification compares it.
+Scenario verify_scenario() {
   Scenario sc = bench::toe_off_scenario();
   sc.surfaces.clear();
-  sc.sample_interval = sample_interval;
-  sc.tolerance = {tolerance, tolerance};
+  sc.sample_interval = sc.duration;
   return sc;
 }
 
@@ -42,6 +50,7 @@ void answer_counters(benchmark::State& state, const SimResult& r) {
   state.counters["steps"] = static_cast<double>(r.steps);
   state.counters["events"] = static_cast<double>(r.events.size());
   state.counters["completed"] = r.status == SimStatus::completed ? 1.0 : 0.0;
+  state.counters["samples"] = static_cast<double>(r.samples.size());
   state.counters["final_theta1"] = r.final_state.theta1;
   state.counters["final_phi"] = r.final_state.phi;
   state.counters["final_theta1_rate"] = r.final_state.theta1_rate;
@@ -54,16 +63,17 @@ void answer_counters(benchmark::State& state, const SimResult& r) {
   }
 }
 
-// One trajectory. Args: path (0 coefficients, 1 bodies), samples (0: only the
-// end points, 1: every 0.01 s with forces and energy), tolerance exponent,
-// stepper (0 DOP853, 1 Odeint's Dormand-Prince 5(4), 2 Odeint's Bulirsch-Stoer).
+// One trajectory of the shipped file (its wall, its 201 samples with forces
+// and energy). Args: path (0 coefficients, 1 bodies), tolerance exponent (10
+// is the file's own), stepper (0 DOP853, 1 Odeint's Dormand-Prince 5(4), 2
+// Odeint's Bulirsch-Stoer).
 void BM_SwingSysH(benchmark::State& state) {
   const auto path = state.range(0) == 0 ? DynamicsPath::coefficients : DynamicsPath::bodies;
-  const double tol = std::pow(10.0, -static_cast<double>(state.range(2)));
-  Scenario sc = swing_scenario(tol, state.range(1) == 0 ? 2.0 : 0.01);
+  const double tol = std::pow(10.0, -static_cast<double>(state.range(1)));
+  Scenario sc = shipped_scenario(tol);
   constexpr StepperKind kSteppers[] = {StepperKind::dop853, StepperKind::dopri5,
                                        StepperKind::bulirsch_stoer};
-  sc.stepper = kSteppers[state.range(3)];
+  sc.stepper = kSteppers[state.range(2)];
   const SwingSystem sys = swing_system(sys_h(), sc.gravity, path);
   SimWorkspace ws;
   SimResult r;
@@ -76,21 +86,20 @@ void BM_SwingSysH(benchmark::State& state) {
   answer_counters(state, r);
 }
 BENCHMARK(BM_SwingSysH)
-    ->ArgNames({"bodies", "dense", "tol_exp", "stepper"})
-    ->Args({0, 0, 10, 0})
-    ->Args({1, 0, 10, 0})
-    ->Args({1, 1, 10, 0})
-    ->Args({0, 0, 10, 1})
-    ->Args({1, 0, 10, 1})
-    ->Args({0, 0, 10, 2})
-    ->Args({1, 0, 10, 2})
+    ->ArgNames({"bodies", "tol_exp", "stepper"})
+    ->Args({0, 10, 0})
+    ->Args({1, 10, 0})
+    ->Args({0, 10, 1})
+    ->Args({1, 10, 1})
+    ->Args({0, 10, 2})
+    ->Args({1, 10, 2})
     ->Unit(benchmark::kMicrosecond);
 
 // A tight run (1e-13) for the harness's accuracy check: not a timing claim.
 BENCHMARK(BM_SwingSysH)
     ->Name("BM_SwingSysHTight")
-    ->ArgNames({"bodies", "dense", "tol_exp", "stepper"})
-    ->Args({1, 0, 13, 0})
+    ->ArgNames({"bodies", "tol_exp", "stepper"})
+    ->Args({1, 13, 0})
     ->Iterations(1)
     ->Unit(benchmark::kMicrosecond);
 
@@ -152,7 +161,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 // and its final state compared with the reference's. Arg: threads.
 void BM_VerifiedSwings(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  const Scenario sc = swing_scenario(1e-10, 2.0);
+  const Scenario sc = verify_scenario();
   const std::vector<Limb> twins = kinematic_twins(512);
   std::vector<SwingSystem> systems;
   for (const Limb& l : twins) systems.push_back(swing_system(l, sc.gravity, DynamicsPath::bodies));

@@ -174,14 +174,14 @@ def python_json(args, timeout=3600):
 # ---------------------------------------------------------------- paired rounds
 
 
-SWING_FILTER = "^BM_SwingSysH/bodies:[01]/dense:0/tol_exp:10/stepper:[012]$"
+SWING_FILTER = "^BM_SwingSysH/bodies:[01]/tol_exp:10/stepper:[012]$"
 # Benchmark name -> variant label.
-SWING_VARIANTS = {"bodies:0/dense:0/tol_exp:10/stepper:0": "coefficients",
-                  "bodies:1/dense:0/tol_exp:10/stepper:0": "bodies",
-                  "bodies:0/dense:0/tol_exp:10/stepper:1": "coefficients_dopri5",
-                  "bodies:1/dense:0/tol_exp:10/stepper:1": "bodies_dopri5",
-                  "bodies:0/dense:0/tol_exp:10/stepper:2": "coefficients_bs",
-                  "bodies:1/dense:0/tol_exp:10/stepper:2": "bodies_bs"}
+SWING_VARIANTS = {"bodies:0/tol_exp:10/stepper:0": "coefficients",
+                  "bodies:1/tol_exp:10/stepper:0": "bodies",
+                  "bodies:0/tol_exp:10/stepper:1": "coefficients_dopri5",
+                  "bodies:1/tol_exp:10/stepper:1": "bodies_dopri5",
+                  "bodies:0/tol_exp:10/stepper:2": "coefficients_bs",
+                  "bodies:1/tol_exp:10/stepper:2": "bodies_bs"}
 SWING_LABELS = {"coefficients": "coefficient path, DOP853",
                 "bodies": "body path, DOP853",
                 "coefficients_dopri5": "coefficient path, Odeint Dormand–Prince 5(4)",
@@ -313,6 +313,90 @@ def end_to_end(build_dir, rounds):
     return {"available": True, "exit": last, "wall": stats(walls), "phases": phase_stats}
 
 
+STARTUP_RUNS = 60
+
+
+def child_cpu(cmd):
+    """CPU seconds (user + system) of one child process, from wait4's rusage."""
+    with open(os.devnull, "wb") as null:
+        proc = subprocess.Popen([str(c) for c in cmd], stdout=null, stderr=null)
+        _, status, ru = os.wait4(proc.pid, 0)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    return ru.ru_utime + ru.ru_stime, ru.ru_minflt, proc.returncode
+
+
+def startup(build_dir, runs=STARTUP_RUNS):
+    """Start-up as a process: `limbmatch simulate problems/sys_h_swing.json` and
+    `limbmatch --version`, CPU of each child (getrusage via wait4), many runs;
+    the dynamic loader's own count of relocations (LD_DEBUG=statistics) and the
+    shared libraries the program loads (ldd)."""
+    cli = Path(build_dir).resolve() / "limbmatch"
+    if not cli.exists():
+        return None
+    cases = {"simulate": [cli, "simulate", REPO / "problems" / "sys_h_swing.json"],
+             "version": [cli, "--version"]}
+    out = {"runs": runs, "load_average": os.getloadavg()}
+    for name, cmd in cases.items():
+        cpu, faults, codes = [], [], set()
+        for _ in range(runs):
+            c, f, rc = child_cpu(cmd)
+            cpu.append(c)
+            faults.append(f)
+            codes.add(rc)
+        out[name] = {"cpu_s": stats(cpu), "minor_faults": stats(faults), "exit_codes": sorted(codes)}
+    env = dict(os.environ, LD_DEBUG="statistics")
+    p = subprocess.run([str(cli), "--version"], capture_output=True, text=True, env=env)
+    m = re.search(r"final number of relocations:\s*(\d+)", p.stderr)
+    out["relocations"] = int(m.group(1)) if m else None
+    p = subprocess.run(["ldd", str(cli)], capture_output=True, text=True)
+    out["shared_libraries"] = [line.split()[0] for line in p.stdout.splitlines()
+                               if line.strip() and "vdso" not in line]
+    return out
+
+
+def perf_top(cmd, sort="sym", top=10, repeat=1):
+    """Where the CPU goes: `perf record` of cmd (run `repeat` times), the top
+    entries of `perf report --sort SORT` as (percent, name); None without perf."""
+    if not shutil.which("perf"):
+        return None
+    data = Path(tempfile.mkdtemp(prefix="limbmatch-perf-")) / "perf.data"
+    try:
+        script = " ; ".join([" ".join(f"'{c}'" for c in cmd) + " >/dev/null 2>&1"] * repeat)
+        p = subprocess.run(["perf", "record", "-q", "-F", "5000", "-o", str(data), "--", "sh", "-c",
+                            script], capture_output=True, text=True)
+        if p.returncode != 0 or not data.exists():
+            return None
+        p = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--sort", sort,
+                            "--stdio", "-g", "none"], capture_output=True, text=True)
+        rows = []
+        for line in p.stdout.splitlines():
+            m = re.match(r"\s*([0-9.]+)%\s+(.*\S)", line)
+            if m and not line.lstrip().startswith("#"):
+                name = re.sub(r"^\[[.k]\]\s*", "", m.group(2))
+                rows.append((float(m.group(1)), name[:110]))
+        return rows[:top]
+    finally:
+        shutil.rmtree(data.parent, ignore_errors=True)
+
+
+def profiles(build_dir, present):
+    """The profiles that explain the swing, verified-swing and start-up figures."""
+    out = {}
+    b = Path(build_dir).resolve()
+    if "swing_scaling_bench" in present:
+        prog = bench_path(build_dir, "swing_scaling_bench")
+        out["swing_coefficients"] = perf_top(
+            [prog, "--benchmark_filter=^BM_SwingSysH/bodies:0/tol_exp:10/stepper:0$",
+             "--benchmark_min_time=1"])
+        out["verified_swings_threads2"] = perf_top(
+            [prog, "--benchmark_filter=^BM_VerifiedSwings/threads:2", "--benchmark_min_time=1"])
+    if (b / "limbmatch").exists():
+        cmd = [b / "limbmatch", "simulate", REPO / "problems" / "sys_h_swing.json"]
+        out["startup_simulate_dso"] = perf_top(cmd, sort="dso", top=8, repeat=30)
+        out["startup_simulate"] = perf_top(cmd, sort="dso,sym", top=12, repeat=30)
+    return out
+
+
 # ---------------------------------------------------------------- analysis
 
 
@@ -383,6 +467,9 @@ def analyse(micro_docs, rounds, memory, e2e, brute_1mm, tight_py):
                 (c[f"event{i}_lock"] == 1.0) == (py["events"][i]["kind"] == "knee_lock")
                 for i in range(min(n, 8)))
             dt = max([abs(c[f"event{i}_t"] - py["events"][i]["t"]) for i in range(min(n, 8))] or [0])
+            check(f"swing samples, limbmatch {SWING_LABELS[label]} vs scipy (the same file's)",
+                  c.get("samples") == py.get("samples"),
+                  f"{c.get('samples', 0):.0f} vs {py.get('samples')}")
             check(f"swing events, limbmatch {SWING_LABELS[label]} vs scipy",
                   kinds_ok and dt <= SWING_EVENT_TOL,
                   f"{n} events vs {len(py['events'])}, max |dt| {dt:.3g} s (tolerance {SWING_EVENT_TOL:g})")
@@ -672,35 +759,59 @@ def report_md(info, res, rounds_n, reps, plot_files):
         L.append(f"| {case} | {ours} | {theirs} | {ratio} | {target} | "
                  f"{'' if ok is None else verdict(ok)} |")
 
+    swing_file = "`problems/sys_h_swing.json` as shipped (Sys H 2 s, knee lock, inelastic wall, " \
+                 "201 samples, rtol = atol = 1e-10)"
     for label, text in SWING_LABELS.items():
         if f"swing_{label}_s" not in f:
             continue
+        # The coefficient path's DOP853 swing carries the ratio target.
+        want = 300 if label == "coefficients" else 200
         ok = [("time", f[f"swing_{label}_s"]["median"] <= 75e-6),
-              ("ratio", f[f"swing_ratio_{label}"]["median"] >= 200)]
-        row(f"Swing, Sys H 2 s, knee lock, rtol = atol = 1e-10, {text}, 1 thread",
+              ("ratio", f[f"swing_ratio_{label}"]["median"] >= want)]
+        row(f"Swing, {swing_file}, {text}, 1 thread",
             f"wall {fmt_t(f[f'swing_{label}_s'])}; CPU {fmt_t(f[f'swing_{label}_cpu_s'])}",
-            f"scipy DOP853 wall {fmt_t(f['swing_scipy_s'])}; CPU {fmt_t(f['swing_scipy_cpu_s'])}",
+            f"scipy DOP853 on the same file (swing_scipy.py) wall {fmt_t(f['swing_scipy_s'])}; "
+            f"CPU {fmt_t(f['swing_scipy_cpu_s'])}",
             f"wall {fmt_r(f[f'swing_ratio_{label}'])}; CPU {fmt_r(f[f'swing_ratio_cpu_{label}'])}",
-            "≤ 75 µs; ≥ 200×", ok)
+            f"≤ 75 µs; ≥ {want}×", ok)
     for path, text in (("coefficients", "coefficient path"), ("bodies", "body path")):
         cost, ev = f.get(f"rhs_{path}_s"), f.get(f"swing_{path}_rhs_evaluations")
         bound, t = f.get(f"swing_{path}_bound_s"), f.get(f"swing_{path}_s")
         if cost and ev and bound and t:
-            row(f"RHS cost ({text}) × evaluations per swing = compute bound",
+            ratio = t["median"] / bound
+            row(f"Compute bound of the same swing, {text}, DOP853: RHS cost × RHS evaluations",
                 f"{fmt_t(cost)} × {ev:.0f} = {fmt_t(bound)}",
                 f"scipy DOP853: {f.get('scipy_rhs_evaluations')} evaluations per swing",
-                f"swing ÷ bound: wall {t['median'] / bound:.2g}, "
-                f"CPU {f[f'swing_{path}_cpu_s']['median'] / bound:.2g}", "bound ≈ 37 µs", None)
+                f"swing ÷ bound: wall {ratio:.2g}, "
+                f"CPU {f[f'swing_{path}_cpu_s']['median'] / bound:.2g}",
+                "swing ≤ 1.3× bound" if path == "coefficients" else "reported",
+                ratio <= 1.3 if path == "coefficients" else None)
     for th in (1, 2):
         k = f"verified_swings_per_s_threads{th}"
         if k in f:
-            row(f"Verified swings/s, body path, {th} thread{'s' if th > 1 else ''} (512 kinematic twins)",
-                fmt_r(f[k], "/s"), "", "", "≥ 25,000/s on 2 threads" if th == 2 else "",
-                f[k]["median"] >= 25000 if th == 2 else None)
+            row(f"Verified swings/s, body path, {th} thread{'s' if th > 1 else ''}: 512 kinematic "
+                "twins of Sys H on `problems/sys_h_swing.json`'s free swing (its wall removed, "
+                "final state only, as verification compares it)",
+                fmt_r(f[k], "/s"), "", "", "≥ 40,000/s on 2 threads" if th == 2 else "",
+                f[k]["median"] >= 40000 if th == 2 else None)
+    st = res.get("startup")
+    if st:
+        for name, what in (("simulate", "`limbmatch simulate problems/sys_h_swing.json`"),
+                           ("version", "`limbmatch --version`")):
+            if name in st:
+                c = st[name]["cpu_s"]
+                libs = st.get("shared_libraries") or []
+                row(f"Start-up: {what} as a process, CPU (user + system, getrusage of the child; "
+                    f"{st['runs']} runs, load {st['load_average'][0]:.2f})",
+                    f"{fmt_t(c)}; {st.get('relocations')} relocations, {len(libs)} shared objects "
+                    f"({', '.join(Path(l).name for l in libs)})", "", "",
+                    "≤ 5 ms CPU" if name == "simulate" else "reported",
+                    c["median"] <= 5e-3 if name == "simulate" else None)
     if "count_1mm_threads2_s" in f:
-        row(f"Exact count, 1 mm grid ({f['count_1mm_tuples']:.3g} tuples, "
+        row(f"Exact count, `problems/sys_h_kinematic.json` at a 1 mm grid ({f['count_1mm_tuples']:.3g} tuples, "
             f"{int(f['count_1mm_solutions'])} solutions), 2 threads", fmt_t(f["count_1mm_threads2_s"]),
-            ("numpy brute force " + fmt_t(f["count_1mm_numpy_s"]) + " (1 run)")
+            ("numpy brute force on the same job at 1 mm (`benchmarks/harness/jobs/sys_h_kinematic_1mm.json`) "
+             + fmt_t(f["count_1mm_numpy_s"]) + " (1 run)")
             if "count_1mm_numpy_s" in f else "brute force not run (--quick)",
             (f"{f['count_1mm_numpy_s'] / f['count_1mm_threads2_s']['median']:.3g}× (medians)"
              if "count_1mm_numpy_s" in f else ""), "≤ 0.1 s, = brute force",
@@ -711,19 +822,23 @@ def report_md(info, res, rounds_n, reps, plot_files):
         k = f"count_{um}um"
         if k in f:
             c = f[k]
-            row(f"Exact count, {um / 1000:g} mm grid ({c['tuples']:.3g} tuples), 1 thread",
-                fmt_t(c["threads1_s"]), "numpy " + fmt_t(c["numpy_s"]), fmt_r(c["ratio_threads1"]),
+            job = f"`benchmarks/harness/jobs/sys_h_kinematic_{um // 1000}mm.json`"
+            row(f"Exact count, `problems/sys_h_kinematic.json` at a {um / 1000:g} mm grid "
+                f"({c['tuples']:.3g} tuples), 1 thread",
+                fmt_t(c["threads1_s"]), f"numpy on the same job at {um / 1000:g} mm ({job}) "
+                + fmt_t(c["numpy_s"]), fmt_r(c["ratio_threads1"]),
                 "ratio vs numpy", None)
-            row(f"Exact count, {um / 1000:g} mm grid, 2 threads", fmt_t(c["threads2_s"]),
+            row(f"Exact count, the same at {um / 1000:g} mm, 2 threads", fmt_t(c["threads2_s"]),
                 "numpy " + fmt_t(c["numpy_s"]), fmt_r(c["ratio_threads2"]), "", None)
     for g in f.get("grid_method", []):
-        row(f"Tolerance grid method, {g['name'].split('/', 1)[1].replace('/real_time', '')} "
+        row(f"Tolerance grid method on `problems/sys_h_kinematic.json`, {g['name'].split('/', 1)[1].replace('/real_time', '')} "
             f"({g['points']:.3g} points, {int(g['solutions'])} within 1e-3)", fmt_t(g["seconds"]),
             "", "", "≥ 1e9 points in seconds", g["points"] >= 1e9 and g["seconds"]["median"] < 10)
     if "refine_slsqp_s" in f:
-        row(f"Refinement, min mass ({f['refine_mass_kg']['limbmatch']:.6g} kg), NLopt SLSQP, 1 thread",
+        row(f"Refinement, min mass on `problems/sys_h_kinematic.json`'s design space "
+            f"({f['refine_mass_kg']['limbmatch']:.6g} kg), NLopt SLSQP, 1 thread",
             f"wall {fmt_t(f['refine_slsqp_s'])}; CPU {fmt_t(f['refine_slsqp_cpu_s'])}",
-            f"scipy SLSQP wall {fmt_t(f['refine_scipy_s'])}; CPU {fmt_t(f['refine_scipy_cpu_s'])}",
+            f"scipy SLSQP on the same problem (refine_scipy.py) wall {fmt_t(f['refine_scipy_s'])}; CPU {fmt_t(f['refine_scipy_cpu_s'])}",
             f"wall {fmt_r(f['refine_ratio'])}; CPU {fmt_r(f['refine_ratio_cpu'])}", "≤ 30 µs; ≥ 15×",
             [("time", f["refine_slsqp_s"]["median"] <= 30e-6),
              ("ratio", f["refine_ratio"]["median"] >= 15)])
@@ -744,6 +859,22 @@ def report_md(info, res, rounds_n, reps, plot_files):
             "≤ 1 s wall", None)
         L.append(f"\nEnd to end: {e2e.get('reason')}; the harness runs it as soon as it exists.\n")
 
+    pr = res.get("profiles") or {}
+    if any(pr.values()):
+        L.append("\n## Profiles (perf record, share of the samples)\n")
+        L.append("What the swing, verified-swing and start-up figures are made of, measured in "
+                 "this run (`perf record -F 5000`; the start-up over 30 processes).\n")
+        for key, title in (("swing_coefficients", "Swing of `problems/sys_h_swing.json`, coefficient "
+                            "path, DOP853 (BM_SwingSysH/bodies:0/tol_exp:10/stepper:0)"),
+                           ("verified_swings_threads2", "Verified swings, body path, 2 threads "
+                            "(BM_VerifiedSwings/threads:2)"),
+                           ("startup_simulate_dso", "Start-up, `limbmatch simulate "
+                            "problems/sys_h_swing.json`, by object"),
+                           ("startup_simulate", "The same, by function")):
+            rows = pr.get(key)
+            if rows:
+                L.append(f"- {title}: " + "; ".join(f"{name} {pct:.1f} %" for pct, name in rows))
+        L.append("")
     L.append("\n## Scaling\n")
     L.append("| measure | value | target | |")
     L.append("|---|---|---|---|")
@@ -831,6 +962,8 @@ def render_only(out_dir):
     doc = json.loads((out_dir / "results.json").read_text())
     res = {k: doc[k] for k in ("figures", "checks", "scaling", "memory", "end_to_end", "micro")}
     res["python"] = doc.get("python")
+    res["startup"] = doc.get("startup")
+    res["profiles"] = doc.get("profiles")
     # JSON turned the thread-count keys into strings
     res["scaling"] = {case: {int(th): rows for th, rows in v.items()}
                       for case, v in (res["scaling"] or {}).items()}
@@ -888,6 +1021,9 @@ def main():
                              "--step", "0.001", "--repeats", "1"], timeout=7200)
     memory = memory_scaling(args.build_dir, present)
     e2e = end_to_end(args.build_dir, args.rounds)
+    start = startup(args.build_dir)
+    log("start-up:", json.dumps(start))
+    profs = profiles(args.build_dir, present)
     # The service (limbmatch serve) against the process path: serve_bench.py.
     service = None
     try:
@@ -909,6 +1045,8 @@ def main():
     info["harness_seconds"] = time.perf_counter() - t_start
 
     res = analyse(micro_docs, rounds, memory, e2e, brute, tight_py)
+    res["startup"] = start
+    res["profiles"] = profs
     res["micro"] = summarise_micro(micro_docs)
     res["python"] = python
     plot_files = plots(res, out_dir / "plots")
@@ -916,7 +1054,7 @@ def main():
            "targets_built": present, "figures": res["figures"], "checks": res["checks"],
            "scaling": res.get("scaling"), "memory": res["memory"], "end_to_end": res["end_to_end"],
            "micro": res["micro"], "paired_rounds": rounds, "tight_reference": tight_py,
-           "brute_force_1mm": brute, "service": service, "python": python, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
+           "brute_force_1mm": brute, "startup": start, "profiles": profs, "service": service, "python": python, "plots": [str(p.relative_to(out_dir)) for p in plot_files]}
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "results.json").write_text(json.dumps(doc, indent=1, default=str) + "\n")
     (out_dir / "results.md").write_text(report_md(info, res, args.rounds, args.repetitions, plot_files))
