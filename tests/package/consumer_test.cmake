@@ -79,6 +79,10 @@ expect("${out}" "verify refined design: verified\n")
 
 run("installed limbmatch --version" ${prefix}/${BINDIR}/limbmatch --version)
 expect("${out}" "^${VERSION}")
+# `limbmatch serve` is the installed limbmatch-serve beside it.
+run("installed limbmatch serve --help" ${prefix}/${BINDIR}/limbmatch serve --help)
+expect("${out}" "Usage: limbmatch serve")
+expect("${out}" "--max-running")
 
 # The service, embedded: its own set of targets, with httplib and SQLite.
 if(NOT EXISTS ${prefix}/${LIBDIR}/cmake/limbmatch/limbmatchServiceTargets.cmake)
