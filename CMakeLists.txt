@@ -33,6 +33,15 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
+# SLEEF (Debian: libsleef-dev) for the vectorised sine-cosine of the swing's
+# right-hand side (dynamics/link_trig.hpp). No CMake config: its header and
+# library sit in the compiler's default paths, so the layer links it by name
+# (and the installed package asks no more of its users than that).
+find_path(SLEEF_INCLUDE_DIR sleef.h)
+find_library(SLEEF_LIBRARY sleef)
+if(NOT SLEEF_INCLUDE_DIR OR NOT SLEEF_LIBRARY)
+  message(FATAL_ERROR "limbmatch needs SLEEF's sleef.h and libsleef (Debian: libsleef-dev)")
+endif()
 set(LIMBMATCH_HAVE_IPOPT OFF)
 if(LIMBMATCH_WITH_IPOPT)
   # Ipopt 3.11 ships no CMake config.

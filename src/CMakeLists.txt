@@ -12,8 +12,10 @@ limbmatch_layer(model
 
 limbmatch_layer(dynamics
   SOURCES dynamics/dynamics.cpp dynamics/body_dynamics.cpp dynamics/modes.cpp
+          dynamics/link_trig.cpp
   LAYERS model
-  PUBLIC Eigen3::Eigen)
+  PUBLIC Eigen3::Eigen
+  PRIVATE sleef)
 
 limbmatch_layer(sim
   SOURCES sim/scenario.cpp sim/simulate.cpp sim/impact.cpp sim/stop_rules.cpp sim/validate.cpp

@@ -1,4 +1,5 @@
 #include "limbmatch/dynamics/dynamics.hpp"
+#include "limbmatch/dynamics/link_trig.hpp"
 
 #include <cmath>
 #include <random>
@@ -61,6 +62,34 @@ Vec2 body_momentum(const Limb& limb, const Vec2& q, const Vec2& qd, bool shank_o
   Vec2 P = Vec2::Zero();
   for (const auto& b : bodies(limb, q, qd, shank_only)) P += b.mass * b.v;
   return P;
+}
+
+// The one sine-cosine of both angles (SLEEF) against the C library's, angle
+// by angle, and the knee's by the difference identities against sin and cos
+// of theta1 - phi: a few units in the last place, over swings far beyond
+// the physical range (the argument reduction must hold too).
+TEST(Dynamics, LinkTrigIsTheSineAndCosineOfEachAngle) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);
+  double worst = 0.0, worst_knee = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 q(angle(rng), angle(rng));
+    const LinkTrig t = link_trig(q);
+    for (const double d : {t.s1 - std::sin(q[0]), t.c1 - std::cos(q[0]), t.s2 - std::sin(q[1]),
+                           t.c2 - std::cos(q[1])})
+      worst = std::max(worst, std::abs(d));
+    // cos and sin of a difference lose up to ~|q| ulp of q's rounding in q[0] - q[1].
+    const double k = q[0] - q[1];
+    worst_knee = std::max({worst_knee, std::abs(t.sin_kappa() - std::sin(k)),
+                           std::abs(t.cos_kappa() - std::cos(k))});
+  }
+  EXPECT_LE(worst, 2.3e-16);  // 1 ulp of a value below 1, each side
+  EXPECT_LE(worst_knee, 1e-14);
+  // The frames are those of along() and across().
+  const Vec2 q(0.4, -1.1);
+  const LinkTrig t = link_trig(q);
+  EXPECT_NEAR((along1(t) - along(q[0])).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((across2(t) - across(q[1])).norm(), 0.0, 1e-15);
 }
 
 TEST(Dynamics, EnergyAndMomentumMatchTheBodies) {

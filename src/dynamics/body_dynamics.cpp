@@ -1,5 +1,7 @@
 #include "limbmatch/dynamics/body_dynamics.hpp"
 
+#include "limbmatch/dynamics/link_trig.hpp"
+
 #include <cmath>
 
 namespace limbmatch {
@@ -15,8 +17,8 @@ struct BodyKinematics {
 
 struct Frames {
   Vec2 u1, t1, u2, t2;
-  explicit Frames(const Vec2& q)
-      : u1(along(q[0])), t1(across(q[0])), u2(along(q[1])), t2(across(q[1])) {}
+  explicit Frames(const LinkTrig& t)
+      : u1(along1(t)), t1(across1(t)), u2(along2(t)), t2(across2(t)) {}
 };
 
 BodyKinematics kinematics(const Body& b, double l1, const Frames& fr, const Vec2& qd) {
@@ -59,16 +61,40 @@ BodyModel body_model(const Limb& limb, double gravity) {
 }
 
 BodyTerms body_terms(const BodyModel& m, const Vec2& q, const Vec2& qd) {
-  const Frames fr(q);
-  const Vec2 up(0.0, 1.0);
-  BodyTerms T;
+  return body_terms(m, link_trig(q), qd);
+}
+
+BodyTerms body_terms(const BodyModel& m, const LinkTrig& t, const Vec2& qd) {
+  // Each body's m J^T J, m J^T J'q' and m g J^T y written out: a body's
+  // Jacobian columns are r t1 (thigh) or l1 t1 and r t2 (shank), so its terms
+  // need only the frames' dot products t1.t2 = cos kappa, t1.u1 = t2.u2 = 0
+  // and t2.u1 = -t1.u2 = sin kappa, shared by every body (the right-hand side
+  // of every body-path swing; an Eigen 2x2 product per body cost twice this).
+  const double ck = t.cos_kappa(), sk = t.sin_kappa();
+  const double w1 = qd[0] * qd[0], w2 = qd[1] * qd[1], l1 = m.l1, g = m.gravity;
+  double m00 = 0.0, m01 = 0.0, m11 = 0.0, c0 = 0.0, c1 = 0.0, g0 = 0.0, g1 = 0.0;
   for (const Body& b : m.bodies) {
-    const BodyKinematics k = kinematics(b, m.l1, fr, qd);
-    T.mass.noalias() += b.mass * k.jacobian.transpose() * k.jacobian;
-    T.mass(b.link, b.link) += b.inertia_com;  // rotation row R = e_link
-    T.velocity.noalias() += b.mass * k.jacobian.transpose() * k.bias;
-    T.gravity.noalias() += b.mass * m.gravity * k.jacobian.transpose() * up;
+    const double r = b.distance, mr = b.mass * r;
+    if (b.link == 0) {
+      // J = (r t1, 0), J'q' = -r theta1'^2 u1: no velocity product (t1.u1 = 0).
+      m00 += mr * r + b.inertia_com;
+      g0 += mr * g * t.s1;
+    } else {
+      // J = (l1 t1, r t2), J'q' = -l1 theta1'^2 u1 - r phi'^2 u2.
+      const double ml1 = b.mass * l1;
+      m00 += ml1 * l1;
+      m01 += ml1 * r * ck;
+      m11 += mr * r + b.inertia_com;
+      c0 += ml1 * r * sk * w2;   // l1 t1 . (-r phi'^2 u2)
+      c1 -= mr * l1 * sk * w1;   // r t2 . (-l1 theta1'^2 u1)
+      g0 += ml1 * g * t.s1;
+      g1 += mr * g * t.s2;
+    }
   }
+  BodyTerms T;
+  T.mass << m00, m01, m01, m11;
+  T.velocity = {c0, c1};
+  T.gravity = {g0, g1};
   return T;
 }
 
@@ -79,7 +105,12 @@ Vec2 body_generalized_forces(const JointTorques& tau) {
 
 Vec2 body_free_accelerations(const BodyModel& m, const Vec2& q, const Vec2& qd,
                              const JointTorques& tau) {
-  const BodyTerms T = body_terms(m, q, qd);
+  return body_free_accelerations(m, link_trig(q), qd, tau);
+}
+
+Vec2 body_free_accelerations(const BodyModel& m, const LinkTrig& t, const Vec2& qd,
+                             const JointTorques& tau) {
+  const BodyTerms T = body_terms(m, t, qd);
   return solve2(T.mass, body_generalized_forces(tau) - T.velocity - T.gravity);
 }
 
@@ -99,7 +130,11 @@ double body_unlock_knee_acceleration(const BodyModel& m, double theta1, double o
 }
 
 double body_energy(const BodyModel& m, const Vec2& q, const Vec2& qd) {
-  const Frames fr(q);
+  return body_energy(m, link_trig(q), qd);
+}
+
+double body_energy(const BodyModel& m, const LinkTrig& t, const Vec2& qd) {
+  const Frames fr(t);
   double E = 0.0;
   for (const Body& b : m.bodies) {
     const Vec2 v = kinematics(b, m.l1, fr, qd).jacobian * qd;
@@ -111,7 +146,7 @@ double body_energy(const BodyModel& m, const Vec2& q, const Vec2& qd) {
 }
 
 double body_hip_angular_momentum(const BodyModel& m, const Vec2& q, const Vec2& qd) {
-  const Frames fr(q);
+  const Frames fr(link_trig(q));
   double H = 0.0;
   for (const Body& b : m.bodies) {
     const Vec2 r = position(b, m.l1, fr);
@@ -123,7 +158,12 @@ double body_hip_angular_momentum(const BodyModel& m, const Vec2& q, const Vec2& 
 
 JointForces body_joint_forces(const BodyModel& m, const Vec2& q, const Vec2& qd,
                               const Vec2& qdd) {
-  const Frames fr(q);
+  return body_joint_forces(m, link_trig(q), qd, qdd);
+}
+
+JointForces body_joint_forces(const BodyModel& m, const LinkTrig& t, const Vec2& qd,
+                              const Vec2& qdd) {
+  const Frames fr(t);
   const Vec2 up(0.0, 1.0);
   JointForces F;
   for (const Body& b : m.bodies) {

@@ -1,5 +1,7 @@
 #include "limbmatch/dynamics/dynamics.hpp"
 
+#include "limbmatch/dynamics/link_trig.hpp"
+
 #include <cmath>
 
 namespace limbmatch {
@@ -28,16 +30,19 @@ Vec2 generalized_forces(const JointTorques& tau) { return {tau.hip + tau.knee, -
 
 Vec2 free_accelerations(const SwingModel& m, const Vec2& q, const Vec2& qd,
                         const JointTorques& tau) {
+  return free_accelerations(m, link_trig(q), qd, tau);
+}
+
+Vec2 free_accelerations(const SwingModel& m, const LinkTrig& t, const Vec2& qd,
+                        const JointTorques& tau) {
   const Coefficients& c = m.coeffs;
-  // Two sine-cosine pairs give the knee's too (this is the integrator's
-  // right-hand side; the trigonometry is most of its cost).
-  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
-  const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
-  const double sn = s1 * c2 - c1 * s2, cs = c1 * c2 + s1 * s2;  // of kappa = theta1 - phi
+  // The knee's sine and cosine from the two links' (this is the
+  // integrator's right-hand side; the trigonometry is most of its cost).
+  const double sn = t.sin_kappa(), cs = t.cos_kappa();
   // Right-hand side Q - C - G, then the 2x2 solve by Cramer's rule (det > 0
   // for every physical leg: f a - b^2 c^2 >= f a - b^2 > 0 by Cauchy-Schwarz).
-  const double r1 = tau.hip + tau.knee - c.b * sn * qd[1] * qd[1] - m.gravity * c.e * s1;
-  const double r2 = -tau.knee + c.b * sn * qd[0] * qd[0] - m.gravity * c.d * s2;
+  const double r1 = tau.hip + tau.knee - c.b * sn * qd[1] * qd[1] - m.gravity * c.e * t.s1;
+  const double r2 = -tau.knee + c.b * sn * qd[0] * qd[0] - m.gravity * c.d * t.s2;
   const double bc = c.b * cs;
   const double det = c.f * c.a - bc * bc;
   return {(c.a * r1 - bc * r2) / det, (c.f * r2 - bc * r1) / det};
@@ -60,9 +65,14 @@ double kinetic_energy(const Coefficients& c, const Vec2& q, const Vec2& qd) {
 }
 
 double energy(const SwingModel& m, const Vec2& q, const Vec2& qd) {
+  return energy(m, link_trig(q), qd);
+}
+
+double energy(const SwingModel& m, const LinkTrig& t, const Vec2& qd) {
   const Coefficients& c = m.coeffs;
-  return kinetic_energy(c, q, qd) -
-         m.gravity * (c.e * std::cos(q[0]) + c.d * std::cos(q[1]));
+  const double bc = c.b * t.cos_kappa();
+  return 0.5 * c.f * qd[0] * qd[0] + bc * qd[0] * qd[1] + 0.5 * c.a * qd[1] * qd[1] -
+         m.gravity * (c.e * t.c1 + c.d * t.c2);
 }
 
 double hip_angular_momentum(const Coefficients& c, const Vec2& q, const Vec2& qd) {
@@ -74,6 +84,10 @@ Vec2 foot_position(const SwingModel& m, const Vec2& q) {
   return m.l1 * along(q[0]) + m.l2 * along(q[1]);
 }
 
+Vec2 foot_position(const SwingModel& m, const LinkTrig& t) {
+  return m.l1 * along1(t) + m.l2 * along2(t);
+}
+
 Mat2 foot_jacobian(const SwingModel& m, const Vec2& q) {
   Mat2 J;
   J.col(0) = m.l1 * across(q[0]);
@@ -82,10 +96,14 @@ Mat2 foot_jacobian(const SwingModel& m, const Vec2& q) {
 }
 
 JointForces joint_forces(const SwingModel& m, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+  return joint_forces(m, link_trig(q), qd, qdd);
+}
+
+JointForces joint_forces(const SwingModel& m, const LinkTrig& t, const Vec2& qd, const Vec2& qdd) {
   const Coefficients& c = m.coeffs;
   // Second derivative of a link's unit vector: u'' = theta'' t - theta'^2 u.
-  const Vec2 u1 = along(q[0]), t1 = across(q[0]);
-  const Vec2 u2 = along(q[1]), t2 = across(q[1]);
+  const Vec2 u1 = along1(t), t1 = across1(t);
+  const Vec2 u2 = along2(t), t2 = across2(t);
   const Vec2 u1dd = qdd[0] * t1 - qd[0] * qd[0] * u1;
   const Vec2 u2dd = qdd[1] * t2 - qd[1] * qd[1] * u2;
   const Vec2 up(0.0, 1.0);

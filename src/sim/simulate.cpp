@@ -108,13 +108,13 @@ class Driver {
       if (locked_) return {-unlock_acc(sys_, x[0], x[2], torques_at(sc_.torques, t)), 0.0};
       return {x[0] - x[1], x[2] - x[3]};
     }
-    // Foot position and velocity, one sine and cosine per angle (this runs
-    // at every step end and every root-finding iteration).
+    // Foot position and velocity from one sine-cosine of both angles (this
+    // runs at every step end and every root-finding iteration).
     const Surface& s = sc_.surfaces[static_cast<std::size_t>(i - 1)];
     const double l1 = sys_.coefficient_model.l1, l2 = sys_.coefficient_model.l2;
-    const double s1 = std::sin(x[0]), c1 = std::cos(x[0]), s2 = std::sin(x[1]), c2 = std::cos(x[1]);
-    const Vec2 p(l1 * s1 + l2 * s2, -l1 * c1 - l2 * c2);
-    const Vec2 v(l1 * x[2] * c1 + l2 * x[3] * c2, l1 * x[2] * s1 + l2 * x[3] * s2);
+    const LinkTrig tr = link_trig(q_of(x));
+    const Vec2 p = foot_position(sys_.coefficient_model, tr);
+    const Vec2 v(l1 * x[2] * tr.c1 + l2 * x[3] * tr.c2, l1 * x[2] * tr.s1 + l2 * x[3] * tr.s2);
     return {surface_gap(s, p), s.normal.dot(v)};
   }
   // The first trial step of a start or a restart after an event: DOP853
@@ -143,16 +143,25 @@ class Driver {
 
   double energy(const State& x) const { return energy_of(sys_, q_of(x), qd_of(x)); }
 
+  // Every quantity of a sample from one sine-cosine of both angles.
   void push_sample(double t, const State& x) {
     Sample s;
     s.t = t;
     s.state = swing_state(x);
-    const Vec2 qdd = accelerations(x, t);
+    const LinkTrig tr = link_trig(q_of(x));
+    const Vec2 qd = qd_of(x);
+    Vec2 qdd;
+    if (locked_) {
+      const double a = locked_acc(sys_, x[0], x[2], torques_at(sc_.torques, t));
+      qdd = {a, a};
+    } else {
+      qdd = free_acc(sys_, tr, qd, torques_at(sc_.torques, t));
+    }
     s.theta1_acc = qdd[0];
     s.phi_acc = qdd[1];
-    s.forces = forces_of(sys_, q_of(x), qd_of(x), qdd);
-    s.energy = energy(x);
-    s.foot = foot_position(sys_.coefficient_model, q_of(x));
+    s.forces = forces_of(sys_, tr, qd, qdd);
+    s.energy = energy_of(sys_, tr, qd);
+    s.foot = foot_position(sys_.coefficient_model, tr);
     s.locked = locked_;
     res_.samples.push_back(s);
   }

@@ -4,6 +4,7 @@
 
 #include <array>
 
+#include "limbmatch/dynamics/link_trig.hpp"
 #include "limbmatch/sim/simulate.hpp"
 
 namespace limbmatch::detail {
@@ -20,6 +21,14 @@ inline Vec2 free_acc(const SwingSystem& s, const Vec2& q, const Vec2& qd, const 
   return s.path == DynamicsPath::coefficients
              ? free_accelerations(s.coefficient_model, q, qd, tau)
              : body_free_accelerations(s.body_model, q, qd, tau);
+}
+
+// The same at a state whose link sines and cosines are known.
+inline Vec2 free_acc(const SwingSystem& s, const LinkTrig& t, const Vec2& qd,
+                     const JointTorques& tau) {
+  return s.path == DynamicsPath::coefficients
+             ? free_accelerations(s.coefficient_model, t, qd, tau)
+             : body_free_accelerations(s.body_model, t, qd, tau);
 }
 
 inline double locked_acc(const SwingSystem& s, double theta, double omega,
@@ -45,6 +54,17 @@ inline Mat2 mass_of(const SwingSystem& s, const Vec2& q) {
 inline double energy_of(const SwingSystem& s, const Vec2& q, const Vec2& qd) {
   return s.path == DynamicsPath::coefficients ? energy(s.coefficient_model, q, qd)
                                               : body_energy(s.body_model, q, qd);
+}
+
+inline double energy_of(const SwingSystem& s, const LinkTrig& t, const Vec2& qd) {
+  return s.path == DynamicsPath::coefficients ? energy(s.coefficient_model, t, qd)
+                                              : body_energy(s.body_model, t, qd);
+}
+
+inline JointForces forces_of(const SwingSystem& s, const LinkTrig& t, const Vec2& qd,
+                             const Vec2& qdd) {
+  return s.path == DynamicsPath::coefficients ? joint_forces(s.coefficient_model, t, qd, qdd)
+                                              : body_joint_forces(s.body_model, t, qd, qdd);
 }
 
 inline JointForces forces_of(const SwingSystem& s, const Vec2& q, const Vec2& qd,

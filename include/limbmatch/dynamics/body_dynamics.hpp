@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "limbmatch/dynamics/dynamics.hpp"
+#include "limbmatch/dynamics/link_trig.hpp"
 #include "limbmatch/model/limb.hpp"
 
 namespace limbmatch {
@@ -70,5 +71,13 @@ double body_hip_angular_momentum(const BodyModel& m, const Vec2& q, const Vec2& 
 // Newton on each body set: the hip's force on the thigh is the whole leg's
 // sum m (a + g y), the thigh's force on the shank the shank's.
 JointForces body_joint_forces(const BodyModel& m, const Vec2& q, const Vec2& qd, const Vec2& qdd);
+
+// The same at a state whose LinkTrig is known (link_trig.hpp).
+BodyTerms body_terms(const BodyModel& m, const LinkTrig& t, const Vec2& qd);
+Vec2 body_free_accelerations(const BodyModel& m, const LinkTrig& t, const Vec2& qd,
+                             const JointTorques& tau = {});
+double body_energy(const BodyModel& m, const LinkTrig& t, const Vec2& qd);
+JointForces body_joint_forces(const BodyModel& m, const LinkTrig& t, const Vec2& qd,
+                              const Vec2& qdd);
 
 }  // namespace limbmatch

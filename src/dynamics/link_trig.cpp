@@ -1,0 +1,18 @@
+#include "limbmatch/dynamics/link_trig.hpp"
+
+#include <emmintrin.h>
+
+#include <sleef.h>
+
+namespace limbmatch {
+
+LinkTrig link_trig(const Vec2& q) {
+  // The dispatcher picks the widest instruction set the processor has.
+  const Sleef___m128d_2 sc = Sleef_sincosd2_u10(_mm_set_pd(q[1], q[0]));
+  alignas(16) double s[2], c[2];
+  _mm_store_pd(s, sc.x);
+  _mm_store_pd(c, sc.y);
+  return {s[0], c[0], s[1], c[1]};
+}
+
+}  // namespace limbmatch
