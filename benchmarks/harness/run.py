@@ -354,6 +354,16 @@ def startup(build_dir, runs=STARTUP_RUNS):
     return out
 
 
+def bound_figures(fig):
+    """The swing's compute bound, RHS cost x RHS evaluations, in wall and CPU time."""
+    for path in ("coefficients", "bodies"):
+        ev = fig.get(f"swing_{path}_rhs_evaluations")
+        for kind in ("", "_cpu"):
+            cost = fig.get(f"rhs_{path}{kind}_s")
+            if cost and ev:
+                fig[f"swing_{path}_bound{kind}_s"] = cost["median"] * ev
+
+
 def perf_top(cmd, sort="sym", top=10, repeat=1):
     """Where the CPU goes: `perf record` of cmd (run `repeat` times), the top
     entries of `perf report --sort SORT` as (percent, name); None without perf."""
@@ -484,6 +494,8 @@ def analyse(micro_docs, rounds, memory, e2e, brute_1mm, tight_py):
         for key, name in (("rhs_coefficients_s", "BM_RhsCoefficients"), ("rhs_bodies_s", "BM_RhsBodies")):
             if name in reps:
                 fig[key] = stats([t for t, _ in reps[name]])
+                # CPU too: on a loaded machine the wall time also counts the waits.
+                fig[key.replace("_s", "_cpu_s")] = stats([cpu_seconds(e) for _, e in reps[name]])
         tight = next((v for n, v in reps.items() if n.startswith("BM_SwingSysHTight")), None)
         if tight:
             c = tight[-1][1]
@@ -506,11 +518,7 @@ def analyse(micro_docs, rounds, memory, e2e, brute_1mm, tight_py):
         if "verified_swings_reps_threads1" in fig and "verified_swings_reps_threads2" in fig:
             fig["verified_swings_speedup"] = speedup(fig.pop("verified_swings_reps_threads1"),
                                                      fig.pop("verified_swings_reps_threads2"))
-        if "rhs_coefficients_s" in fig and "swing_coefficients_rhs_evaluations" in fig:
-            fig["swing_coefficients_bound_s"] = (fig["rhs_coefficients_s"]["median"] *
-                                                 fig["swing_coefficients_rhs_evaluations"])
-        if "rhs_bodies_s" in fig and "swing_bodies_rhs_evaluations" in fig:
-            fig["swing_bodies_bound_s"] = fig["rhs_bodies_s"]["median"] * fig["swing_bodies_rhs_evaluations"]
+        bound_figures(fig)
 
     # ---- refinement
     if rounds["refine"]:
@@ -777,13 +785,19 @@ def report_md(info, res, rounds_n, reps, plot_files):
     for path, text in (("coefficients", "coefficient path"), ("bodies", "body path")):
         cost, ev = f.get(f"rhs_{path}_s"), f.get(f"swing_{path}_rhs_evaluations")
         bound, t = f.get(f"swing_{path}_bound_s"), f.get(f"swing_{path}_s")
+        cost_cpu, bound_cpu = f.get(f"rhs_{path}_cpu_s"), f.get(f"swing_{path}_bound_cpu_s")
         if cost and ev and bound and t:
             ratio = t["median"] / bound
-            row(f"Compute bound of the same swing, {text}, DOP853: RHS cost × RHS evaluations",
-                f"{fmt_t(cost)} × {ev:.0f} = {fmt_t(bound)}",
-                f"scipy DOP853: {f.get('scipy_rhs_evaluations')} evaluations per swing",
-                f"swing ÷ bound: wall {ratio:.2g}, "
-                f"CPU {f[f'swing_{path}_cpu_s']['median'] / bound:.2g}",
+            ours = f"wall {fmt_t(cost)} × {ev:.0f} = {fmt_t(bound)}"
+            ratios = f"swing ÷ bound: wall {ratio:.2g}"
+            if cost_cpu and bound_cpu:
+                # CPU against CPU: the wall times of a loaded machine count its waits.
+                ratio = f[f"swing_{path}_cpu_s"]["median"] / bound_cpu
+                ours += f"; CPU {fmt_t(cost_cpu)} × {ev:.0f} = {fmt_t(bound_cpu)}"
+                ratios += f", CPU {ratio:.2g}"
+            row(f"Compute bound of the same swing, {text}, DOP853: RHS cost × RHS evaluations "
+                "(the free knee's RHS, BM_Rhs*)", ours,
+                f"scipy DOP853: {f.get('scipy_rhs_evaluations')} evaluations per swing", ratios,
                 "swing ≤ 1.3× bound" if path == "coefficients" else "reported",
                 ratio <= 1.3 if path == "coefficients" else None)
     for th in (1, 2):
