@@ -26,7 +26,8 @@ limbmatch_layer(search
           search/link_algebra.cpp
           search/design_problem.cpp search/refine.cpp search/refine_nlopt.cpp
           search/ipopt_module.cpp search/multistart.cpp search/feasibility.cpp
-  LAYERS model
+          search/nearest.cpp
+  LAYERS model sim
   PRIVATE TBB::tbb NLopt::nlopt ${CMAKE_DL_LIBS})
 include(${PROJECT_SOURCE_DIR}/cmake/ipopt_module.cmake)
 
@@ -70,7 +71,7 @@ add_custom_command(
   COMMENT "Embedding the report's Vega-Lite scripts" VERBATIM)
 
 limbmatch_layer(app
-  SOURCES app/run.cpp app/results.cpp app/validation.cpp app/report.cpp ${report_scripts_source}
+  SOURCES app/run.cpp app/results.cpp app/validation.cpp app/report.cpp app/report_nearest.cpp ${report_scripts_source}
   LAYERS io
   PRIVATE TBB::tbb)
 

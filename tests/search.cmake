@@ -20,3 +20,5 @@ limbmatch_test(link_algebra_test)
 limbmatch_test(search_validate_test)
 # Why a search finds no design.
 limbmatch_test(feasibility_test)
+# The nearest level: under a mass budget, the design swinging closest.
+limbmatch_test(nearest_test)

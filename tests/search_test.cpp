@@ -27,6 +27,7 @@ const std::map<std::string, Pinned> kPinned = {
     {"sys_h_full.json", {24, 45}},
     {"sys_h_kinematic_grid.json", {3721, 26643204045}},
     {"sys_h_similar_socket.json", {13531, 275625}},
+    {"sys_h_nearest_socket.json", {13531, 275625}},  // searched as similar, lambda in [0.3, 1]
     {"transfemoral_winter.json", {3335, 234256}},
     {"transfemoral_amputation.json", {2926, 182505}},
     {"dantchev_two_mass_prosthesis.json", {154250, 3904576}},

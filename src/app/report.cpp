@@ -9,6 +9,7 @@
 
 #include "limbmatch/core/input_error.hpp"
 #include "limbmatch/io/simulation_json.hpp"
+#include "report_nearest.hpp"
 
 namespace limbmatch {
 
@@ -895,6 +896,7 @@ std::vector<ReportFigure> report_figures(const Json& results, const std::vector<
   const Json& match = results.at("job").at("match");
   if (match.is_object() && match.value("level", std::string()) == "similar")
     figures.push_back(design_space_figure(results, true));
+  if (auto f = nearest_figure(results)) figures.push_back(std::move(*f));
   return figures;
 }
 
@@ -925,6 +927,7 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
        "it.</p><h3>Designs</h3><div class=\"tablewrap\">" +
        designs_table(results) + "</div><h3>Pareto set</h3><div class=\"tablewrap\">" + pareto_table(results) +
        "</div></section>\n";
+  o += nearest_section_html(results);
   Json data = {{"summary", summary_data(results)}, {"figures", Json::array()}};
   for (const ReportFigure& f : figures) data["figures"].push_back({{"name", f.name}, {"title", f.title}, {"spec", f.spec}});
   o += "<script type=\"application/json\" id=\"limbmatch-data\">" + script_json(data) + "</script>\n";

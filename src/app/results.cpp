@@ -147,6 +147,74 @@ Json no_solution_json(const NoSolution& none) {
   return j;
 }
 
+// A deviation in the units a user reads it in: degrees and milliseconds.
+Json deviation_json(const SwingDeviation& d) {
+  constexpr double deg = 180.0 / 3.14159265358979323846;
+  Json j;
+  j["value"] = d.value;  // the job's measure [rad]
+  j["same_events"] = d.same_events;
+  j["max_hip_angle_deg"] = d.hip_max * deg;
+  j["max_knee_angle_deg"] = d.knee_max * deg;
+  j["rms_hip_angle_deg"] = d.hip_rms * deg;
+  j["rms_knee_angle_deg"] = d.knee_rms * deg;
+  j["max_event_time_ms"] = d.event_time * 1e3;
+  j["max_hip_force_difference_N"] = d.hip_force;
+  j["max_knee_force_difference_N"] = d.knee_force;
+  return j;
+}
+
+// The nearest level's front, one entry per budget, and how it was found.
+Json nearest_json(const Job& job, const NearestReport& n) {
+  const SearchJob& s = job.search;
+  const NearestResult& r = n.result;
+  Json j;
+  j["budget_kind"] = to_string(s.nearest->kind);
+  j["measure"] = to_string(s.nearest->deviation.measure);
+  j["event_weight"] = s.nearest->deviation.event_weight;
+  j["similar_found"] = r.similar_found;
+  j["similar_budget"] = r.similar_found ? Json(r.similar_budget) : Json();
+  j["similar_lambda"] = r.similar_found ? Json(r.similar_lambda) : Json();
+  j["similar_solve"] = refine_report_json(s.space, r.similar_solve);
+  Json w = Json::array();
+  for (double x : r.sensitivity.weights) w.push_back(x);
+  j["surrogate_weights"] = {{"ratios", {"a", "d", "e", "f"}}, {"matrix", w}};
+  j["swings"] = r.swings;
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["path_difference"] = n.path_difference;
+  j["front"] = Json::array();
+  for (std::size_t i = 0; i < r.front.size(); ++i) {
+    const NearestDesign& d = r.front[i];
+    Json f;
+    f["budget"] = d.budget;
+    f["found"] = d.found;
+    f["similar"] = d.similar;
+    f["label"] = d.found ? Json("nearest:" + std::to_string(i)) : Json();
+    if (d.found) {
+      Json vars = Json::object();
+      const DesignProblem p = make_design_problem(s.space, s.target, {MatchLevel::kinematic, {1, 1}}, {});
+      for (std::size_t v = 0; v < d.x.size(); ++v) vars[p.variable_names[v]] = d.x[v];
+      f["variables"] = vars;
+      f["lambda"] = d.lambda;
+      f["total_mass"] = d.total_mass;
+      f["prosthesis_mass"] = d.prosthesis_mass;
+      f["log_ratios"] = {{"a", d.rho[0]}, {"d", d.rho[1]}, {"e", d.rho[2]}, {"f", d.rho[3]}};
+      f["surrogate"] = d.surrogate;
+      f["deviation"] = deviation_json(d.deviation);
+      f["deviation_bodies"] = deviation_json(n.bodies[i]);
+    }
+    f["surrogate_solve"] = refine_report_json(s.space, d.surrogate_solve);
+    if (!d.similar) f["truth_solve"] = refine_report_json(s.space, d.truth_solve);
+    f["surrogate_solves"] = d.surrogate_solves;
+    f["truth_solves"] = d.truth_solves;
+    f["evaluations"] = d.evaluations;
+    f["swings"] = d.swings;
+    f["seconds"] = d.seconds;
+    j["front"].push_back(std::move(f));
+  }
+  return j;
+}
+
 // results.json without its large arrays (`designs` and `search.pareto`
 // empty), in dump()'s key order.
 Json results_head(const Job& job, const RunReport& report) {
@@ -175,6 +243,7 @@ Json results_head(const Job& job, const RunReport& report) {
   j["reference_swings"] = reference_swings_json(report);
   j["best"] = headlines_json(job, report);
   if (report.no_solution) j["no_solution"] = no_solution_json(*report.no_solution);
+  if (report.nearest && job.search.nearest) j["nearest"] = nearest_json(job, *report.nearest);
   j["search"] = summary_without_pareto(s, report.summary);
   j["search"].erase("threads");  // threads_used
   j["designs"] = Json::array();

@@ -1,6 +1,7 @@
 #include "limbmatch/app/run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -177,6 +178,49 @@ RunReport run_job(const Job& job, const RunOptions& options) {
   }
 
   report.headlines = headlines(s, report);
+
+  // The nearest level: every budget's closest design (search/nearest.hpp),
+  // started also from the lightest designs found so far, each deviation
+  // recomputed from the design's own bodies; the designs join the reported
+  // ones, so the verification below judges them too.
+  if (s.nearest) {
+    t0 = Clock::now();
+    const ProgressCallback nearest_progress = progress_of("nearest");
+    std::vector<DesignVector> starts;
+    for (const ReportedDesign& d : report.designs)
+      if (d.label == "best:min_mass" || d.label.rfind("refined:min_mass:", 0) == 0)
+        starts.push_back(d.design.x);
+    NearestReport n;
+    n.result = solve_nearest(s.space, s.reference, s.match.lambda, *s.nearest,
+                             job.verify.scenarios, {}, starts, &nearest_progress, cancel);
+    if (n.result.cancelled || cancelled(cancel)) {
+      report.phases.push_back({"nearest", seconds_since(t0)});
+      report.nearest = std::move(n);
+      report.cancelled = true;
+      return report;
+    }
+    VerifyOptions bodies = job.verify;
+    bodies.path = DynamicsPath::bodies;
+    const std::vector<SimResult> body_runs = simulate_reference(s.reference, bodies, cancel);
+    for (std::size_t i = 0; i < n.result.front.size(); ++i) {
+      const NearestDesign& d = n.result.front[i];
+      if (!d.found) {
+        n.bodies.emplace_back();
+        n.designs.push_back(Headline::none);
+        continue;
+      }
+      n.bodies.push_back(design_deviation(s.space, d.x, bodies.scenarios, body_runs,
+                                          s.nearest->deviation, DynamicsPath::bodies));
+      n.path_difference =
+          std::max(n.path_difference, std::abs(n.bodies.back().value - d.deviation.value));
+      n.designs.push_back(report.designs.size());
+      report.designs.push_back({"nearest:" + std::to_string(i), "nearest",
+                                kept_from(s.space, d.x, d.lambda), {}, {}});
+    }
+    report.nearest = std::move(n);
+    report.phases.push_back({"nearest", seconds_since(t0)});
+    finished("nearest");
+  }
 
   // Verification of every reported design against the reference.
   if (options.verify && job.verify.enabled && !report.designs.empty()) {

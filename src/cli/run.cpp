@@ -155,6 +155,32 @@ std::vector<std::string> answer_lines(const Job& job, const RunReport& report) {
     line += "]";
     out.push_back(std::move(line));
   }
+  if (report.nearest && job.search.nearest) {
+    // The front: per budget the deviation in degrees and milliseconds.
+    constexpr double deg = 180.0 / 3.14159265358979323846;
+    const NearestResult& r = report.nearest->result;
+    const std::string kind = to_string(job.search.nearest->kind);
+    if (r.similar_found)
+      out.push_back("nearest: the lightest similar design has " + kind + " " +
+                    format_number_short(r.similar_budget) + " kg (deviation 0)");
+    for (std::size_t i = 0; i < r.front.size(); ++i) {
+      const NearestDesign& d = r.front[i];
+      std::string line = "nearest: " + kind + " <= " + format_number_short(d.budget) + " kg: ";
+      if (!d.found) {
+        out.push_back(line + "no design");
+        continue;
+      }
+      const SwingDeviation& v = report.nearest->bodies[i];
+      line += format_number_short(d.total_mass) + " kg in all, prosthesis " +
+              format_number_short(d.prosthesis_mass) + " kg; hip " +
+              format_number_short(v.hip_max * deg) + " deg, knee " +
+              format_number_short(v.knee_max * deg) + " deg (rms " +
+              format_number_short(v.hip_rms * deg) + ", " + format_number_short(v.knee_rms * deg) +
+              "), events " + format_number_short(v.event_time * 1e3) + " ms" +
+              (d.similar ? " [similar]" : "");
+      out.push_back(std::move(line));
+    }
+  }
   return out;
 }
 

@@ -97,7 +97,18 @@ Json resolved_job_json(const Job& job) {
   if (!s.description.empty()) j["description"] = s.description;
   j["reference"] = limb_to_json(s.reference);
   j["design"] = design_space_json(s.space);
-  if (s.match.level == MatchLevel::similar)
+  if (s.nearest) {
+    const NearestSpec& n = *s.nearest;
+    j["match"] = {{"level", "nearest"}, {"lambda", {s.match.lambda.lo, s.match.lambda.hi}}};
+    if (n.sweep) {
+      j["match"]["budgets"] = {n.budgets.front(), n.budgets.back(), n.budgets.size()};
+      j["match"]["budget_kind"] = to_string(n.kind);
+    } else {
+      j["match"]["budget"] = {{to_string(n.kind), n.budgets.front()}};
+    }
+    j["match"]["deviation"] = {{"measure", to_string(n.deviation.measure)},
+                               {"event_weight", n.deviation.event_weight}};
+  } else if (s.match.level == MatchLevel::similar)
     j["match"] = {{"level", "similar"}, {"lambda", {s.match.lambda.lo, s.match.lambda.hi}}};
   else
     j["match"] = std::string(to_string(s.match.level));

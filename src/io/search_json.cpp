@@ -74,19 +74,74 @@ DesignLink read_design_link(const Json& j, const std::string& path, const Link& 
   return link;
 }
 
-MatchSpec read_match(const Json* j, const std::string& path, Diagnostics& diag) {
+// `nearest`'s own keys: `budget` ({"total_mass": kg} or {"prosthesis_mass":
+// kg}) or `budgets` ([lo, hi, n] of `budget_kind`), and `deviation`.
+NearestSpec read_nearest(ObjectReader& r, Diagnostics& diag) {
+  NearestSpec n;
+  const bool one = r.has("budget"), sweep = r.has("budgets");
+  if (one == sweep)
+    diag.add_form(r.path(), "give exactly one of `budget` ({\"total_mass\": kg} or "
+                            "{\"prosthesis_mass\": kg}) and `budgets` ([lo, hi, n])");
+  if (one) {
+    const Json* b = r.member("budget", true);
+    ObjectReader br(*b, r.path("budget"), diag);
+    if (br.is_object()) {
+      const bool total = br.has("total_mass"), prosthesis = br.has("prosthesis_mass");
+      if (total == prosthesis)
+        diag.add_form(br.path(), "give exactly one of `total_mass` and `prosthesis_mass` [kg]");
+      n.kind = prosthesis ? BudgetKind::prosthesis_mass : BudgetKind::total_mass;
+      if (total || prosthesis) n.budgets = {br.number(to_string(n.kind))};
+      br.finish();
+    } else {
+      diag.add(br.path(), "must be {\"total_mass\": kg} or {\"prosthesis_mass\": kg}");
+    }
+  }
+  if (r.has("budget_kind"))
+    r.require("budget_kind", sweep, "applies to `budgets` only (`budget` names its kind)");
+  const std::string kind = r.choice("budget_kind", {"total_mass", "prosthesis_mass"}, "total_mass");
+  if (sweep) {
+    n.sweep = true;
+    n.kind = kind == "prosthesis_mass" ? BudgetKind::prosthesis_mass : BudgetKind::total_mass;
+    const Json* b = r.member("budgets", true);
+    const bool shape = b->is_array() && b->size() == 3 && (*b)[0].is_number() &&
+                       (*b)[1].is_number() && (*b)[2].is_number_integer() &&
+                       (*b)[2].get<long long>() >= 1 && (*b)[2].get<long long>() <= 1000;
+    if (!shape)
+      diag.add(r.path("budgets"), "must be [lo, hi, n]: two masses [kg] and a whole number "
+                                  "of budgets 1 <= n <= 1000; got " + b->dump());
+    else
+      n.budgets = budget_sweep((*b)[0].get<double>(), (*b)[1].get<double>(),
+                               static_cast<std::size_t>((*b)[2].get<long long>()));
+  }
+  if (const Json* d = r.member("deviation", false)) {
+    ObjectReader dr(*d, r.path("deviation"), diag);
+    n.deviation.measure = dr.choice("measure", {"max_angle", "rms_angle"}, "max_angle") == "rms_angle"
+                              ? DeviationMeasure::rms_angle
+                              : DeviationMeasure::max_angle;
+    n.deviation.event_weight = dr.number("event_weight", n.deviation.event_weight);
+    dr.finish();
+  }
+  return n;
+}
+
+MatchSpec read_match(const Json* j, const std::string& path, Diagnostics& diag,
+                     std::optional<NearestSpec>& nearest) {
   MatchSpec m;
   if (!j) return m;
   auto level_of = [&](const std::string& s) {
     if (s == "kinematic") return MatchLevel::kinematic;
     if (s == "full") return MatchLevel::full;
-    if (s == "similar") return MatchLevel::similar;
-    diag.add(path, "must be \"kinematic\", \"full\" or \"similar\"; got \"" + s + "\"");
+    if (s == "similar" || s == "nearest") return MatchLevel::similar;
+    diag.add(path, "must be \"kinematic\", \"full\", \"similar\" or \"nearest\"; got \"" + s +
+                       "\"");
     return MatchLevel::kinematic;
   };
   if (j->is_string()) {
     m.level = level_of(j->get<std::string>());
     if (m.level == MatchLevel::similar) m.lambda = {0.1, 1.0};
+    if (j->get<std::string>() == "nearest")
+      diag.add(path, "the nearest level needs a budget: {\"level\": \"nearest\", \"budget\": "
+                     "{\"total_mass\": kg}}");
     return m;
   }
   ObjectReader r(*j, path, diag);
@@ -94,12 +149,20 @@ MatchSpec read_match(const Json* j, const std::string& path, Diagnostics& diag) 
     diag.add(path, "must be a level name or {\"level\": ..., \"lambda\": [lo, hi]}");
     return m;
   }
-  m.level = level_of(r.string("level", "kinematic"));
+  const std::string level = r.string("level", "kinematic");
+  m.level = level_of(level);
+  // `nearest` searches as `similar` (its designs at or above the lightest
+  // similar design), then solves the budgets (search/nearest.hpp).
   if (r.has("lambda")) {
     m.lambda = read_range(r, "lambda", "1");
-    r.require("lambda", m.level == MatchLevel::similar, "applies to the similar level only");
+    r.require("lambda", m.level == MatchLevel::similar,
+              "applies to the similar and nearest levels only");
   } else if (m.level == MatchLevel::similar) {
     m.lambda = {0.1, 1.0};
+  }
+  if (level == "nearest") {
+    nearest = read_nearest(r, diag);
+    if (!nearest->budgets.empty()) diag.add_all(path, validate(*nearest));
   }
   r.finish();
   return m;
@@ -268,7 +331,7 @@ SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
     job.reference = parse_reference(*ref, "reference", diag, &amputation);
   const bool reference_ok = diag.problems().size() == before;
   if (reference_ok) job.target = coefficients(job.reference);
-  job.match = read_match(r.member("match", false), "match", diag);
+  job.match = read_match(r.member("match", false), "match", diag, job.nearest);
   if (const Json* design = r.member("design", true)) {
     ObjectReader d(*design, "design", diag);
     if (const Json* t = d.member("thigh", true)) {
@@ -298,6 +361,8 @@ SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
   };
   if (reference_ok && sound("reference") && sound("design") && sound("match"))
     diag.add_all("", validate_reachable(job.reference, job.space, job.match));
+  if (job.nearest && sound("design") && sound("match"))
+    diag.add_all("match", validate_budgets(*job.nearest, job.space));
   return job;
 }
 

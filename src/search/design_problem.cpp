@@ -94,6 +94,31 @@ MassTerm mass_term(const ProblemMass& pm, const double* x) {
   return {x[pm.mass_var], r};
 }
 
+// v(x) of one coefficient row (unscaled, without the target).
+double row_value(const DesignProblem& p, const CoefficientEquality& eq, const double* x) {
+  double v = eq.constant;
+  for (const ProblemMass& pm : p.masses) {
+    const auto [m, r] = mass_term(pm, x);
+    const double* w = eq.weights[pm.on_shank ? 1 : 0];
+    v += m * (w[0] + r * (w[1] + r * w[2]));
+  }
+  return v;
+}
+
+// Adds scale x dv/dx of one coefficient row to grad.
+void add_row_gradient(const DesignProblem& p, const CoefficientEquality& eq, const double* x,
+                      double scale, double* grad) {
+  for (const ProblemMass& pm : p.masses) {
+    const auto [m, r] = mass_term(pm, x);
+    const double* w = eq.weights[pm.on_shank ? 1 : 0];
+    grad[pm.mass_var] += scale * (w[0] + r * (w[1] + r * w[2]));
+    const double dr = scale * m * (w[1] + 2.0 * w[2] * r);  // d/dr of m (w1 r + w2 r^2)
+    for (std::size_t v : pm.position_vars) grad[v] += dr;
+  }
+}
+
+constexpr double kLogFloor = 1e-12;  // smallest v / target the surrogate's logarithm takes
+
 double link_mass(const DesignProblem& p, const double* x, bool shank) {
   double m = p.fixed_mass[shank ? 1 : 0];
   for (const ProblemMass& pm : p.masses)
@@ -152,7 +177,25 @@ DesignProblem make_design_problem(const DesignSpace& space, const Coefficients& 
   return p;
 }
 
+std::vector<double> surrogate_residuals(const DesignProblem& p, const double* x) {
+  std::vector<double> rho(p.surrogate_rows.size());
+  for (std::size_t j = 0; j < rho.size(); ++j) {
+    const CoefficientEquality& eq = p.surrogate_rows[j];
+    rho[j] = std::log(std::max(row_value(p, eq, x) / eq.target, kLogFloor));
+  }
+  return rho;
+}
+
 double problem_objective(const DesignProblem& p, const double* x) {
+  if (p.black_box) return p.black_box(x);
+  if (!p.surrogate_rows.empty()) {
+    const std::vector<double> rho = surrogate_residuals(p, x);
+    const std::size_t n = rho.size();
+    double q = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) q += rho[i] * p.surrogate_weights[i * n + j] * rho[j];
+    return q;
+  }
   if (p.lambda_objective != 0.0) return p.lambda_objective * x[p.variable_count - 1];
   switch (p.objective.kind) {
     case ObjectiveKind::min_mass:
@@ -179,6 +222,20 @@ double problem_objective(const DesignProblem& p, const double* x) {
 
 void problem_objective_gradient(const DesignProblem& p, const double* x, double* grad) {
   std::fill(grad, grad + p.variable_count, 0.0);
+  if (!p.surrogate_rows.empty()) {
+    // d(rho^T W rho)/dx = sum_i 2 (W rho)_i / v_i dv_i/dx (W symmetric).
+    const std::vector<double> rho = surrogate_residuals(p, x);
+    const std::size_t n = rho.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const CoefficientEquality& eq = p.surrogate_rows[i];
+      const double v = row_value(p, eq, x);
+      if (!(v / eq.target > kLogFloor)) continue;  // the clamped logarithm is flat
+      double wr = 0.0;
+      for (std::size_t j = 0; j < n; ++j) wr += p.surrogate_weights[i * n + j] * rho[j];
+      add_row_gradient(p, eq, x, 2.0 * wr / v, grad);
+    }
+    return;
+  }
   if (p.lambda_objective != 0.0) {
     grad[p.variable_count - 1] = p.lambda_objective;
     return;
@@ -211,12 +268,7 @@ void problem_equalities(const DesignProblem& p, const double* x, double* c) {
   const double mu = p.has_lambda ? x[p.variable_count - 1] : 1.0;
   for (std::size_t row = 0; row < p.equalities.size(); ++row) {
     const CoefficientEquality& eq = p.equalities[row];
-    double v = eq.constant;
-    for (const ProblemMass& pm : p.masses) {
-      const auto [m, r] = mass_term(pm, x);
-      const double* w = eq.weights[pm.on_shank ? 1 : 0];
-      v += m * (w[0] + r * (w[1] + r * w[2]));
-    }
+    const double v = row_value(p, eq, x);
     c[row] = (v - (eq.proportional ? mu : 1.0) * eq.target) / eq.scale;
   }
 }
@@ -237,13 +289,7 @@ void problem_equality_jacobian(const DesignProblem& p, const double* x, double* 
   for (std::size_t row = 0; row < p.equalities.size(); ++row) {
     const CoefficientEquality& eq = p.equalities[row];
     double* J = jac + row * n;
-    for (const ProblemMass& pm : p.masses) {
-      const auto [m, r] = mass_term(pm, x);
-      const double* w = eq.weights[pm.on_shank ? 1 : 0];
-      J[pm.mass_var] += (w[0] + r * (w[1] + r * w[2])) / eq.scale;
-      const double dr = m * (w[1] + 2.0 * w[2] * r) / eq.scale;  // d/dr of m (w1 r + w2 r^2)
-      for (std::size_t v : pm.position_vars) J[v] += dr;
-    }
+    add_row_gradient(p, eq, x, 1.0 / eq.scale, J);
     if (eq.proportional) J[n - 1] = -eq.target / eq.scale;
   }
 }

@@ -9,6 +9,7 @@
 #include "limbmatch/core/input_error.hpp"
 #include "limbmatch/search/design_problem.hpp"
 #include "limbmatch/search/validate.hpp"
+#include "halton.hpp"
 #include "refine_backends.hpp"
 
 namespace limbmatch {
@@ -54,24 +55,12 @@ void lambda_bounds(const DesignProblem& p, double& lo, double& hi) {
   }
 }
 
-// The radical-inverse (Halton) coordinate of index i in a prime base.
-double halton(unsigned i, unsigned base) {
-  double f = 1.0, r = 0.0;
-  for (; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
-}
-
 std::vector<std::vector<double>> starts(const DesignProblem& p) {
-  static constexpr unsigned kPrimes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47,
-                                         53, 59, 61, 67, 71};
   std::vector<std::vector<double>> out;
   for (int k = 0; k <= kHaltonStarts; ++k) {
     std::vector<double> x(p.variable_count);
     for (std::size_t i = 0; i < p.variable_count; ++i) {
-      const double u = k == 0 ? 0.5 : halton(static_cast<unsigned>(k), kPrimes[i % 20]);
+      const double u = k == 0 ? 0.5 : halton(static_cast<unsigned>(k), halton_base(i));
       x[i] = p.lower[i] + u * (p.upper[i] - p.lower[i]);
     }
     out.push_back(std::move(x));

@@ -120,10 +120,17 @@ SolverOutcome solve_nlopt(const DesignProblem& problem, const std::vector<double
     check(nlopt_set_lower_bounds(opt, problem.lower.data()));
     check(nlopt_set_upper_bounds(opt, problem.upper.data()));
     check(nlopt_set_min_objective(opt, objective_cb, &ctx));
-    check(nlopt_add_equality_mconstraint(opt, meq, equality_cb, &ctx, eq_tol.data()));
+    if (meq > 0)  // the `nearest` problems have none
+      check(nlopt_add_equality_mconstraint(opt, meq, equality_cb, &ctx, eq_tol.data()));
     if (mineq > 0)
       check(nlopt_add_inequality_mconstraint(opt, mineq, inequality_cb, &rows, ineq_tol.data()));
     check(nlopt_set_ftol_rel(opt, options.objective_tolerance));
+    if (cobyla && problem.initial_step > 0.0) {
+      std::vector<double> step(n);
+      for (unsigned i = 0; i < n; ++i)
+        step[i] = std::max(problem.initial_step * (problem.upper[i] - problem.lower[i]), 1e-12);
+      check(nlopt_set_initial_step(opt, step.data()));
+    }
     check(nlopt_set_maxeval(opt, cobyla ? options.max_evaluations_derivative_free
                                         : options.max_iterations));
     if (setup < 0) {

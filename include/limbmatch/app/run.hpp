@@ -1,7 +1,8 @@
 // One design job end to end, the one pipeline every front end calls (the
 // command line's `run` and `search`, a service, the Python module):
 //
-//   validate (grid-size check) -> search -> refine -> verify -> write (optional)
+//   validate (grid-size check) -> search -> refine -> nearest (that level only)
+//   -> verify -> write (optional)
 //
 // Numerical orchestration only; the results documents are written by
 // results.hpp. A cancellation token stops any phase within 0.1 s of work;
@@ -23,6 +24,7 @@
 #include "limbmatch/io/job.hpp"
 #include "limbmatch/search/feasibility.hpp"
 #include "limbmatch/search/multistart.hpp"
+#include "limbmatch/search/nearest.hpp"
 #include "limbmatch/search/refine.hpp"
 #include "limbmatch/search/search.hpp"
 #include "limbmatch/verify/verify.hpp"
@@ -32,7 +34,7 @@ namespace limbmatch {
 // A design that the run reports, with where it came from.
 struct ReportedDesign {
   std::string label;   // "best:min_mass", "pareto:3", "sample:7", "refined:min_mass:ipopt:0"
-  std::string origin;  // "grid" (the search) or "refine"
+  std::string origin;  // "grid" (the search), "refine" or "nearest"
   KeptDesign design;
   std::optional<RefineReport> refine;  // refined designs: the solver's report
   std::optional<Verification> verification;
@@ -57,8 +59,20 @@ struct NoSolution {
   std::string message;  // no_solution_explanation
 };
 
+// The `nearest` level's answer (search/nearest.hpp) with every front
+// design's deviation recomputed from its own bodies.
+struct NearestReport {
+  NearestResult result;
+  std::vector<SwingDeviation> bodies;     // per front entry: body path (empty deviation if none)
+  std::vector<std::size_t> designs;       // per front entry: index into RunReport::designs
+                                          // ("nearest:<i>"), Headline::none if none found
+  // Largest |body-path value - coefficient-path value| over the front [rad]:
+  // the two paths' agreement, which the verification expects at round-off.
+  double path_difference = 0.0;
+};
+
 struct PhaseTime {
-  std::string phase;  // "validate", "search", "refine", "verify"
+  std::string phase;  // "validate", "search", "refine", "nearest", "verify"
   double seconds = 0.0;
 };
 
@@ -87,11 +101,11 @@ struct RunOptions {
   // finished; empty = write nothing.
   std::string output_dir;
   // A progress sink: (phase, fraction of it done), from any thread
-  // (serialised). May be empty. The phases are "search", "refine", "verify"
-  // and "write", in that order, each that runs; each reports 0 as it starts
+  // (serialised). May be empty. The phases are "search", "refine", "nearest",
+  // "verify" and "write", in that order, each that runs; each reports 0 as it starts
   // and 1 once finished, and between them a fraction linear in its work
   // (search: tuples enumerated, then pairs visited; refine: solves; verify:
-  // designs, each a swing per scenario; write: files staged).
+  // designs, each a swing per scenario; nearest: budgets; write: files staged).
   std::function<void(const std::string& phase, double fraction)> progress;
   const Cancellation* cancel = nullptr;  // null = never cancelled
   // How `force` is given where the user is, for the grid-size refusal's
@@ -108,10 +122,11 @@ struct RunReport {
   std::vector<ReportedDesign> designs;
   std::vector<Headline> headlines;        // one per objective, in the job's order
   std::optional<NoSolution> no_solution;  // the search found no design
+  std::optional<NearestReport> nearest;   // the nearest level (phase "nearest")
   std::vector<SimResult> reference_runs;  // one per verify scenario
   std::vector<PhaseTime> phases;
   bool cancelled = false;                 // stopped by the cancellation token
-  std::vector<std::string> finished;      // phases completed: "search", "refine", "verify"
+  std::vector<std::string> finished;      // phases completed: "search", "refine", "nearest", "verify"
   std::vector<std::string> files;         // files written (RunOptions::output_dir)
   std::string run_id;                     // a random UUID, in results.json and manifest.json
   // The cancellation came while the results were being published: too late

@@ -4,11 +4,13 @@
 // layer's (search/validate.hpp). The writers are in design_json.hpp.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "limbmatch/io/json_input.hpp"
 #include "limbmatch/search/design_space.hpp"
+#include "limbmatch/search/nearest.hpp"
 #include "limbmatch/search/refine.hpp"
 #include "limbmatch/search/search_options.hpp"
 
@@ -19,7 +21,8 @@ struct SearchJob {
   Limb reference;
   Coefficients target;             // coefficients(reference)
   DesignSpace space;
-  MatchSpec match;
+  MatchSpec match;                 // `nearest` searches as `similar`
+  std::optional<NearestSpec> nearest;  // the `nearest` level: its budgets and deviation
   SearchOptions options;
   std::vector<Objective> objectives;  // default: min_mass, max_mass, min_ratio, max_ratio
   RefineOptions refine;

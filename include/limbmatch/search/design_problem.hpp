@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,18 @@ struct DesignProblem {
   std::vector<double> objective_widths;  // closest: each design variable's range width (> 0)
   double fixed_mass[2] = {0.0, 0.0};     // fixed parts' mass per link [kg]
 
+  // The `nearest` level's objectives (nearest.hpp), each replacing `objective`:
+  // - surrogate_rows non-empty: rho^T W rho with rho_j = ln(v_j(x) / target_j)
+  //   over these rows (built like the equalities, not constraints) and
+  //   W = surrogate_weights (rows x rows, row-major, symmetric); analytic
+  //   gradient, no Hessian (NLopt's solvers only, not Ipopt);
+  // - black_box set: its value at x (derivative-free solvers only: COBYLA).
+  std::vector<CoefficientEquality> surrogate_rows;
+  std::vector<double> surrogate_weights;
+  std::function<double(const double* x)> black_box;
+  // COBYLA's initial step relative to each variable's range; 0: NLopt's own.
+  double initial_step = 0.0;
+
   // Equalities first, then inequalities.
   std::size_t constraint_count() const { return equalities.size() + inequalities.size(); }
 };
@@ -104,6 +117,10 @@ void problem_lagrangian_hessian(const DesignProblem& p, const double* x, double 
 
 // The design vector (without lambda) of a full variable vector.
 DesignVector design_part(const DesignProblem& p, const std::vector<double>& x);
+
+// ln(v_j / target_j) of every surrogate row at x (the log-coefficient
+// residuals, clamped at ln 1e-12 for a vanishing coefficient).
+std::vector<double> surrogate_residuals(const DesignProblem& p, const double* x);
 
 // Largest bound or inequality violation of x, in the variables' own units
 // ([kg], [m], [-]): 0 for a point inside every bound and link constraint.
