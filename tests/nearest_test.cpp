@@ -26,7 +26,7 @@ constexpr const char* kShipped = "problems/sys_h_nearest_socket.json";
 
 Job shipped_job() { return load_job(source_path(kShipped)); }
 
-NearestSpec one_budget(double kg, BudgetKind kind = BudgetKind::prosthesis_mass) {
+NearestSpec one_budget(double kg, BudgetKind kind = BudgetKind::total_mass) {
   NearestSpec spec;
   spec.kind = kind;
   spec.budgets = {kg};
@@ -52,7 +52,7 @@ TEST(Nearest, AboveTheSimilarMinimumTheAnswerIsAnExactSimilarDesign) {
   const NearestDesign& d = r.front[0];
   ASSERT_TRUE(d.found);
   EXPECT_TRUE(d.similar);
-  EXPECT_LE(d.prosthesis_mass, 6.0);
+  EXPECT_LE(d.total_mass, 6.0);
   const Coefficients c = coefficients(realize(job.search.space, d.x));
   EXPECT_LE(max_relative_residual(c, job.search.target, MatchLevel::similar, d.lambda), 1e-9);
   // Scale invariance: equal ratios, equal swing (round-off of the integration).
@@ -72,17 +72,22 @@ TEST(Nearest, SweepFrontIsMonotoneAndZeroFromTheSimilarMinimum) {
   const Job job = shipped_job();
   NearestSpec spec = one_budget(3.0);
   spec.sweep = true;
-  spec.budgets = budget_sweep(3.0, 5.4, test::kSanitized ? 3 : 6);
+  spec.budgets = budget_sweep(3.8, 5.4, test::kSanitized ? 3 : 6);
   const NearestResult r = solve(job, spec);
   ASSERT_EQ(r.front.size(), spec.budgets.size());
   for (std::size_t i = 0; i < r.front.size(); ++i) {
     const NearestDesign& d = r.front[i];
     ASSERT_TRUE(d.found) << i;
-    EXPECT_LE(d.prosthesis_mass, d.budget * (1 + 1e-9)) << i;
+    EXPECT_LE(d.total_mass, d.budget * (1 + 1e-9)) << i;
     EXPECT_EQ(d.similar, d.budget >= r.similar_budget) << i;
-    if (d.similar) EXPECT_LT(d.deviation.value, 1e-8) << i;
-    if (!d.similar) EXPECT_GT(d.deviation.value, 1e-4) << i;  // a real departure below
-    if (i > 0) EXPECT_LE(d.deviation.value, r.front[i - 1].deviation.value) << i;
+    if (d.similar) {
+      EXPECT_LT(d.deviation.value, 1e-8) << i;
+    } else {
+      EXPECT_GT(d.deviation.value, 1e-4) << i;  // a real departure below
+    }
+    if (i > 0) {
+      EXPECT_LE(d.deviation.value, r.front[i - 1].deviation.value) << i;
+    }
   }
   EXPECT_FALSE(r.front.front().similar);
   EXPECT_TRUE(r.front.back().similar);
@@ -195,7 +200,7 @@ TEST(Nearest, BeatsTenThousandRandomFeasibleDesigns) {
     const double cap = budget - 3.5;  // the fixed residual limb and socket
     if (free > cap)
       for (const ProblemMass& pm : p.masses) x[pm.mass_var] *= scale * cap / free;
-    if (!admissible(space, x, 0.0) || design_prosthesis_mass(space, x) > budget) continue;
+    if (!admissible(space, x, 0.0) || design_total_mass(space, x) > budget) continue;
     ++kept;
     brute = std::min(brute, design_deviation(space, x, job.verify.scenarios, ref_runs, {},
                                              DynamicsPath::coefficients)
@@ -211,6 +216,7 @@ TEST(Nearest, BeatsTenThousandRandomFeasibleDesigns) {
 TEST(Nearest, ReportedDeviationsAreThoseOfTwoSimulateRuns) {
   nlohmann::json doc = load_json_file(source_path(kShipped));
   doc["match"]["budgets"] = {4.0, 5.4, test::kSanitized ? 2 : 3};
+  doc["match"]["budget_kind"] = "total_mass";
   const std::string job = test::write_temp("nearest_cli_job.json", doc.dump());
   const std::string dir = test::fresh_dir("nearest", "cli");
   const auto run = run_cli("run " + job + " --out " + dir + " --quiet");
@@ -295,7 +301,10 @@ TEST(NearestJob, BadInputNamesItsPath) {
   EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"total_mass", -1.0}}}}),
                        "match.budget.total_mass"));
   // Below the space's lightest design (3.5 kg of fixed parts).
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 2.0}}}}),
+  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"total_mass", 3.0}}}}),
+                       "match.budget.total_mass"));
+  EXPECT_TRUE(problems_of({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 1.0}}}}).empty());
+  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 0.0}}}}),
                        "match.budget.prosthesis_mass"));
   EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budgets", {5.0, 4.0, 3}}}), "match.budgets"));
   EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budgets", {4.0, 5.0, 0}}}), "match.budgets"));
@@ -341,7 +350,7 @@ TEST(NearestJob, ResolvedJobRoundTrips) {
   const Job again = parse_job(resolved_job_json(job), "resolved");
   ASSERT_TRUE(again.search.nearest.has_value());
   EXPECT_EQ(again.search.nearest->budgets, job.search.nearest->budgets);
-  EXPECT_EQ(again.search.nearest->kind, BudgetKind::prosthesis_mass);
+  EXPECT_EQ(again.search.nearest->kind, job.search.nearest->kind);
   EXPECT_TRUE(again.search.nearest->sweep);
   EXPECT_EQ(again.search.match.lambda.lo, 0.3);
 }

@@ -198,6 +198,7 @@ Json nearest_json(const Job& job, const NearestReport& n) {
       f["lambda"] = d.lambda;
       f["total_mass"] = d.total_mass;
       f["prosthesis_mass"] = d.prosthesis_mass;
+      f["free_mass"] = d.free_mass;
       f["log_ratios"] = {{"a", d.rho[0]}, {"d", d.rho[1]}, {"e", d.rho[2]}, {"f", d.rho[3]}};
       f["surrogate"] = d.surrogate;
       f["deviation"] = deviation_json(d.deviation);

@@ -34,18 +34,22 @@ double seconds_since(Clock::time_point t0) {
 
 std::string budget_key(BudgetKind kind) { return "budget." + to_string(kind); }
 
-// The budget's mass of a design: the free masses plus what the kind counts
-// of the fixed parts.
+// What a budget counts of the fixed parts: all of them for total_mass,
+// none for prosthesis_mass (the free masses only).
 double fixed_counted(const DesignSpace& space, BudgetKind kind) {
-  const double fixed = moments(space.thigh.fixed).mass + moments(space.shank.fixed).mass;
   return kind == BudgetKind::total_mass
-             ? fixed
-             : fixed - residual_limb_mass(space.thigh) - residual_limb_mass(space.shank);
+             ? moments(space.thigh.fixed).mass + moments(space.shank.fixed).mass
+             : 0.0;
+}
+
+double free_mass(const DesignSpace& space, const DesignVector& x) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < space.free_count(); ++i) m += x[2 * i];
+  return m;
 }
 
 double budget_mass(const DesignSpace& space, BudgetKind kind, const DesignVector& x) {
-  return kind == BudgetKind::total_mass ? design_total_mass(space, x)
-                                        : design_prosthesis_mass(space, x);
+  return kind == BudgetKind::total_mass ? design_total_mass(space, x) : free_mass(space, x);
 }
 
 SwingSystem coefficient_system(const Coefficients& c, double l1, double l2, double gravity) {
@@ -456,6 +460,7 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
     d.x = x;
     d.total_mass = design_total_mass(space, x);
     d.prosthesis_mass = design_prosthesis_mass(space, x);
+    d.free_mass = free_mass(space, x);
     const Coefficients c = coefficients(realize(space, x));
     d.rho = log_ratios(c, target);
     d.surrogate = surrogate_deviation(result.sensitivity, d.rho, spec.deviation);

@@ -37,7 +37,8 @@ namespace limbmatch {
 // What a budget bounds.
 enum class BudgetKind {
   total_mass,       // the whole limb's mass, fixed parts included [kg]
-  prosthesis_mass,  // the total less the residual limb (design_prosthesis_mass) [kg]
+  prosthesis_mass,  // the free masses only: what the design adds to its fixed parts
+                    // (a socket, a residual limb), which are not counted [kg]
 };
 std::string to_string(BudgetKind kind);
 
@@ -74,7 +75,8 @@ std::vector<double> budget_sweep(double lo, double hi, std::size_t n);
 std::vector<InputProblem> validate(const NearestSpec& spec);
 
 // Whether the space can meet every budget at all: each budget at least the
-// space's lightest design (fixed parts and every mass at its lower end).
+// space's lightest design (every free mass at its lower end, with the fixed
+// parts for a total_mass budget).
 // Paths as validate's.
 std::vector<InputProblem> validate_budgets(const NearestSpec& spec, const DesignSpace& space);
 
@@ -154,7 +156,8 @@ struct NearestDesign {
   DesignVector x;
   double lambda = 0.0;            // similar: its common factor; else the least-squares one
   double total_mass = 0.0;        // [kg]
-  double prosthesis_mass = 0.0;   // [kg]
+  double prosthesis_mass = 0.0;   // the total less the residual limb (design_prosthesis_mass) [kg]
+  double free_mass = 0.0;         // the free masses' sum (what a prosthesis_mass budget bounds) [kg]
   std::array<double, 4> rho{};    // ln(c / c_ref) for a, d, e, f [-]
   double surrogate = 0.0;         // surrogate_deviation of rho [rad]
   SwingDeviation deviation;       // simulated, coefficient path
