@@ -191,9 +191,13 @@ Json nearest_json(const Job& job, const NearestReport& n) {
     f["similar"] = d.similar;
     f["label"] = d.found ? Json("nearest:" + std::to_string(i)) : Json();
     if (d.found) {
-      Json vars = Json::object();
-      const DesignProblem p = make_design_problem(s.space, s.target, {MatchLevel::kinematic, {1, 1}}, {});
-      for (std::size_t v = 0; v < d.x.size(); ++v) vars[p.variable_names[v]] = d.x[v];
+      Json vars = Json::object();  // named as in `designs`: m1a, l1a, ...
+      std::size_t v = 0;
+      for (const DesignLink* link : {&s.space.thigh, &s.space.shank})
+        for (const FreeMass& fm : link->free) {
+          vars[fm.name] = d.x[v++];
+          vars[position_variable_name(fm)] = d.x[v++];
+        }
       f["variables"] = vars;
       f["lambda"] = d.lambda;
       f["total_mass"] = d.total_mass;

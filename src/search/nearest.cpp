@@ -558,6 +558,10 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
         // COBYLA may end a hair outside a constraint: moved back inside, then judged.
         r.x = within_budget(p, r.x, cap);
         r.max_violation = max_violation(p, r.x);
+        if (r.status == RefineStatus::infeasible && r.max_violation <= kAccept) {
+          r.status = RefineStatus::converged;
+          r.message += " (ended past a bound by round-off; moved inside)";
+        }
         if (consider(r.x)) {
           r.objective = best;
           d.truth_solve = r;
