@@ -149,6 +149,8 @@ def main(directory):
     wanted.append("design_space")
     if isinstance(results["job"]["match"], dict) and results["job"]["match"].get("level") == "similar":
         wanted.append("lambda")
+    if "nearest" in results:
+        wanted.append("nearest")
     expect(names == wanted, f"figures {names}, wanted {wanted}")
     for n in names:
         expect(page.by_id.get("fig-" + n) == "div", f"no div for figure {n}")
@@ -196,6 +198,18 @@ def main(directory):
             distinct.append(p)
     expect(len(page.rows["pareto-table"]) - 1 == min(500, len(distinct)),
            f"{len(page.rows['pareto-table']) - 1} Pareto rows, {len(distinct)} distinct designs")
+
+    # The nearest front: a row per budget, its figures as in results.json.
+    if "nearest" in results:
+        front = results["nearest"]["front"]
+        rows = page.rows.get("nearest-table", [])[1:]
+        expect(len(rows) == len(front), f"{len(rows)} nearest rows, {len(front)} budgets")
+        for row, f in zip(rows, front):
+            expect(near(float(row[0][1]), round(f["budget"], 3)), f"nearest row budget {row[0][1]}")
+            if f["found"]:
+                expect(row[1][1] == f["label"], f"nearest row {row[1][1]} != {f['label']}")
+                hip = f["deviation_bodies"]["max_hip_angle_deg"]
+                expect(abs(float(row[5][1]) - hip) <= 5e-4, f"{f['label']} max hip {row[5][1]} != {hip}")
 
     for p in problems:
         print(f"{d}/report.html: {p}", file=sys.stderr)

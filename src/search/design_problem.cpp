@@ -105,7 +105,8 @@ double row_value(const DesignProblem& p, const CoefficientEquality& eq, const do
   return v;
 }
 
-// Adds scale x dv/dx of one coefficient row to grad.
+// Adds scale x dv/dx of one coefficient row to grad (the surrogate's; the
+// equality Jacobian keeps its own division by the row's scale, bit for bit).
 void add_row_gradient(const DesignProblem& p, const CoefficientEquality& eq, const double* x,
                       double scale, double* grad) {
   for (const ProblemMass& pm : p.masses) {
@@ -289,7 +290,13 @@ void problem_equality_jacobian(const DesignProblem& p, const double* x, double* 
   for (std::size_t row = 0; row < p.equalities.size(); ++row) {
     const CoefficientEquality& eq = p.equalities[row];
     double* J = jac + row * n;
-    add_row_gradient(p, eq, x, 1.0 / eq.scale, J);
+    for (const ProblemMass& pm : p.masses) {
+      const auto [m, r] = mass_term(pm, x);
+      const double* w = eq.weights[pm.on_shank ? 1 : 0];
+      J[pm.mass_var] += (w[0] + r * (w[1] + r * w[2])) / eq.scale;
+      const double dr = m * (w[1] + 2.0 * w[2] * r) / eq.scale;  // d/dr of m (w1 r + w2 r^2)
+      for (std::size_t v : pm.position_vars) J[v] += dr;
+    }
     if (eq.proportional) J[n - 1] = -eq.target / eq.scale;
   }
 }

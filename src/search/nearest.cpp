@@ -535,7 +535,10 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
       double best = kInf;
       DesignVector best_x;
       SwingDeviation best_dev;
-      const auto consider = [&](const DesignVector& x) {
+      // Candidates are judged as reported: snapped onto the bounds they pass
+      // by round-off (an absolute position 1e-16 m past its link's end).
+      const auto consider = [&](const DesignVector& raw) {
+        const DesignVector x = snapped_to_bounds(space, raw, kReportSnapTolerance);
         if (max_violation(p, x) > kAccept) return false;
         const SwingDeviation dev = evaluate(x);
         if (!(dev.value < best)) return false;
@@ -563,6 +566,8 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
           r.message += " (ended past a bound by round-off; moved inside)";
         }
         if (consider(r.x)) {
+          r.x = best_x;  // as snapped
+          r.max_violation = max_violation(p, r.x);
           r.objective = best;
           d.truth_solve = r;
         }
