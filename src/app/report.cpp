@@ -10,6 +10,7 @@
 #include "limbmatch/core/input_error.hpp"
 #include "limbmatch/io/simulation_json.hpp"
 #include "limbmatch/model/coefficients.hpp"
+#include "report_nearest.hpp"
 
 namespace limbmatch {
 
@@ -1013,6 +1014,7 @@ std::vector<ReportFigure> report_figures(const Json& results, const std::vector<
   const Json& match = results.at("job").at("match");
   if (match.is_object() && match.value("level", std::string()) == "similar")
     figures.push_back(design_space_figure(results, true));
+  if (auto f = nearest_figure(results)) figures.push_back(std::move(*f));
   return figures;
 }
 
@@ -1045,6 +1047,7 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
        std::to_string(kReportMaxTableRows) + " rows (results.json and designs.csv hold every design).</p><h3>Designs</h3><div class=\"tablewrap\">" +
        designs_table(results, tables) + "</div><h3>Pareto set</h3><div class=\"tablewrap\">" +
        pareto_table(results, tables) + "</div></section>\n";
+  o += nearest_section_html(results);
   Json data = {{"summary", summary_data(results)},
                {"page_rows", kReportPageRows},
                {"tables", std::move(tables)},
