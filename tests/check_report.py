@@ -219,7 +219,7 @@ def main(directory):
     # Tables: the page's data holds every row's cells (HTML), the page's
     # HTML the first page of them.
     table_rows = {}
-    for table in ("designs-table", "pareto-table"):
+    for table in ("designs-table", "pareto-table") + (("nearest-table",) if "nearest" in results else ()):
         cells = data["tables"][table]
         part = Page()
         part.feed(f'<table id="{table}"><tbody>' + "".join(f"<tr>{r}</tr>" for r in cells) + "</tbody></table>")
@@ -269,12 +269,16 @@ def main(directory):
         front = results["nearest"]["front"]
         rows = page.rows.get("nearest-table", [])[1:]
         expect(len(rows) == len(front), f"{len(rows)} nearest rows, {len(front)} budgets")
+        value = lambda cell: None if cell[0].get("data-v") is None else float(cell[0]["data-v"])  # noqa: E731
         for row, f in zip(rows, front):
-            expect(near(float(row[0][1]), round(f["budget"], 3)), f"nearest row budget {row[0][1]}")
+            expect(value(row[0]) == f["budget"], f"nearest row budget {row[0]}")
             if f["found"]:
+                dev = f["deviation_bodies"]
                 expect(row[1][1] == f["label"], f"nearest row {row[1][1]} != {f['label']}")
-                hip = f["deviation_bodies"]["max_hip_angle_deg"]
-                expect(abs(float(row[5][1]) - hip) <= 5e-4, f"{f['label']} max hip {row[5][1]} != {hip}")
+                for column, want in ((2, f["total_mass"]), (5, dev["max_hip_angle_deg"]),
+                                     (6, dev["max_knee_angle_deg"]), (9, dev["max_event_time_ms"]),
+                                     (11, dev["value"])):
+                    expect(value(row[column]) == want, f"{f['label']} column {column}: {row[column]} != {want}")
 
     for p in problems:
         print(f"{d}/report.html: {p}", file=sys.stderr)

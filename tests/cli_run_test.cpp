@@ -108,7 +108,16 @@ TEST_P(ShippedJob, RunsAndWritesConformingResults) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(test::shipped_jobs()),
+// Every shipped job; under AddressSanitizer all but the nearest sweep, whose
+// ten budgets of some two thousand swings each would take minutes there
+// (nearest_test runs the same pipeline on two budgets under the sanitizers).
+std::vector<std::string> shipped_jobs_to_run() {
+  std::vector<std::string> jobs = test::shipped_jobs();
+  if (test::kSanitized) std::erase(jobs, std::string("sys_h_nearest_socket.json"));
+  return jobs;
+}
+
+INSTANTIATE_TEST_SUITE_P(Problems, ShippedJob, ::testing::ValuesIn(shipped_jobs_to_run()),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.size() - 5);
                            for (char& c : n)

@@ -207,6 +207,13 @@ TEST(Nearest, BeatsTenThousandRandomFeasibleDesigns) {
                                 .value);
   }
   EXPECT_LT(best, brute) << tried << " tried";
+  // And stage 2 earns its place: the simulated deviation of stage 1's best
+  // surrogate design is larger than the answer's.
+  const DesignVector surrogate_x = design_part(p, r.front[0].surrogate_solve.x);
+  const double surrogate = design_deviation(space, surrogate_x, job.verify.scenarios, ref_runs, {},
+                                            DynamicsPath::coefficients)
+                               .value;
+  EXPECT_LT(best, surrogate);
 }
 
 // The reported deviations of a run, each recomputed from two `limbmatch

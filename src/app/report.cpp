@@ -1000,6 +1000,13 @@ std::string summary_html(const Json& results) {
 
 }  // namespace
 
+std::string report_cell(const Json& value) { return cell(value); }
+
+std::string report_table(const std::string& id, const std::string& header, const std::vector<std::string>& rows,
+                         Json& tables) {
+  return table_html(id, header, rows, tables);
+}
+
 std::vector<ReportFigure> report_figures(const Json& results, const std::vector<ReportTrajectory>& trajectories) {
   std::vector<ReportFigure> figures;
   for (std::size_t k = 0; k < scenario_count(results); ++k) {
@@ -1047,7 +1054,7 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
        std::to_string(kReportMaxTableRows) + " rows (results.json and designs.csv hold every design).</p><h3>Designs</h3><div class=\"tablewrap\">" +
        designs_table(results, tables) + "</div><h3>Pareto set</h3><div class=\"tablewrap\">" +
        pareto_table(results, tables) + "</div></section>\n";
-  o += nearest_section_html(results);
+  o += nearest_section_html(results, tables);
   Json data = {{"summary", summary_data(results)},
                {"page_rows", kReportPageRows},
                {"tables", std::move(tables)},

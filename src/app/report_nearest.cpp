@@ -1,16 +1,9 @@
 #include "report_nearest.hpp"
 
-#include <cstdio>
 
 namespace limbmatch {
 
 namespace {
-
-std::string fixed(double x, int digits) {
-  char s[48];
-  std::snprintf(s, sizeof s, "%.*f", digits, x);
-  return s;
-}
 
 double at(const Json& j, const char* key) {
   return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : 0.0;
@@ -56,34 +49,35 @@ std::optional<ReportFigure> nearest_figure(const Json& results) {
   return f;
 }
 
-std::string nearest_section_html(const Json& results) {
+std::string nearest_section_html(const Json& results, Json& tables) {
   if (!results.contains("nearest")) return {};
   const Json& n = results.at("nearest");
   std::string o = "<section id=\"nearest\"><h2>Nearest under a mass budget</h2><p class=\"note\">Per budget (" +
                   n.value("budget_kind", std::string()) + ", measure " + n.value("measure", std::string()) +
                   ") the design whose swing departs least from the healthy leg's, simulated from its own "
                   "bodies. Above the lightest similar design the departure is zero.</p>";
-  o += "<div class=\"tablewrap\"><table class=\"sortable\" id=\"nearest-table\"><thead><tr><th>budget [kg]</th>"
-       "<th>label</th><th>total [kg]</th><th>prosthesis [kg]</th><th>similar</th><th>max hip [deg]</th>"
-       "<th>max knee [deg]</th><th>rms hip [deg]</th><th>rms knee [deg]</th><th>events [ms]</th>"
-       "<th>surrogate [rad]</th><th>deviation [rad]</th><th>evaluations</th></tr></thead><tbody>";
+  const std::string header =
+      "<th>budget [kg]</th><th>label</th><th>total mass [kg]</th><th>prosthesis mass [kg]</th><th>similar</th>"
+      "<th>max hip [deg]</th><th>max knee [deg]</th><th>rms hip [deg]</th><th>rms knee [deg]</th>"
+      "<th>events [ms]</th><th>surrogate [rad]</th><th>deviation [rad]</th><th>evaluations</th>";
+  std::vector<std::string> rows;
   for (const Json& f : n.at("front")) {
-    o += "<tr><td>" + fixed(at(f, "budget"), 3) + "</td>";
+    const auto value = [&](const Json& j, const char* key) { return report_cell(j.value(key, Json())); };
+    std::string r = value(f, "budget");
     if (!f.value("found", false)) {
-      o += "<td colspan=\"12\">no design</td></tr>";
+      r += "<td>no design</td>";
+      for (int i = 0; i < 11; ++i) r += "<td></td>";
+      rows.push_back(std::move(r));
       continue;
     }
     const Json& d = f.at("deviation_bodies");
-    o += "<td>" + f.value("label", std::string()) + "</td><td>" + fixed(at(f, "total_mass"), 3) + "</td><td>" +
-         fixed(at(f, "prosthesis_mass"), 3) + "</td><td>" + (f.value("similar", false) ? "yes" : "no") +
-         "</td><td>" + fixed(at(d, "max_hip_angle_deg"), 3) + "</td><td>" + fixed(at(d, "max_knee_angle_deg"), 3) +
-         "</td><td>" + fixed(at(d, "rms_hip_angle_deg"), 3) + "</td><td>" + fixed(at(d, "rms_knee_angle_deg"), 3) +
-         "</td><td>" + fixed(at(d, "max_event_time_ms"), 2) + "</td><td>" + fixed(at(f, "surrogate"), 5) +
-         "</td><td>" + fixed(at(d, "value"), 5) + "</td><td>" + std::to_string(f.value("evaluations", 0)) +
-         "</td></tr>";
+    r += value(f, "label") + value(f, "total_mass") + value(f, "prosthesis_mass") + value(f, "similar") +
+         value(d, "max_hip_angle_deg") + value(d, "max_knee_angle_deg") + value(d, "rms_hip_angle_deg") +
+         value(d, "rms_knee_angle_deg") + value(d, "max_event_time_ms") + value(f, "surrogate") + value(d, "value") +
+         value(f, "evaluations");
+    rows.push_back(std::move(r));
   }
-  o += "</tbody></table></div></section>\n";
-  return o;
+  return o + "<div class=\"tablewrap\">" + report_table("nearest-table", header, rows, tables) + "</div></section>\n";
 }
 
 }  // namespace limbmatch
