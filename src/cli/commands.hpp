@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "limbmatch/app/run.hpp"
+#include "limbmatch/core/input_error.hpp"
 
 namespace limbmatch::cli {
 
@@ -32,6 +33,27 @@ void add_serve(CLI::App& app);
 int run_serve(int argc, char** argv);
 void configure_serve(CLI::App& cmd, Action& action);
 void add_report(CLI::App& app, Action& action);    // src/cli/report.cpp
+
+// Parses the command line into `app` and runs the chosen action: the exit
+// code of both programs' main() (2 for bad arguments or input, 1 for a
+// failure, the action's code otherwise).
+inline int parse_and_run(CLI::App& app, const Action& action, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    return action ? action() : 2;
+  } catch (const limbmatch::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "limbmatch: " << e.what() << '\n';
+    return 1;
+  }
+}
 
 // The --help footer of a subcommand: an example, the input it reads and the
 // exit codes (src/cli/run.cpp).

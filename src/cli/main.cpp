@@ -24,19 +24,5 @@ int main(int argc, char** argv) {
   limbmatch::cli::add_run(app, action);
   limbmatch::cli::add_serve(app);
   limbmatch::cli::add_report(app, action);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  try {
-    return action ? action() : 2;
-  } catch (const limbmatch::InputError& e) {
-    std::cerr << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "limbmatch: " << e.what() << '\n';
-    return 1;
-  }
+  return limbmatch::cli::parse_and_run(app, action, argc, argv);
 }
