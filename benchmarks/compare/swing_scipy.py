@@ -135,16 +135,11 @@ def simulate(p, max_events=100):
     n_last = int(math.floor(T / dt_s + 1e-9))
     grid = np.minimum(np.arange(n_last + 1) * dt_s, T)
 
-    def gap_free(sf):
+    def gap(sf, locked):
+        # Locked, the shank hangs on the thigh's angle (phi = theta1).
+        shank = 0 if locked else 1
         def ev(t, x):
-            px, py = m["foot"](x[0], x[1])
-            return sf["normal"][0] * (px - sf["point"][0]) + sf["normal"][1] * (py - sf["point"][1])
-        ev.terminal, ev.direction = True, -1
-        return ev
-
-    def gap_locked(sf):
-        def ev(t, x):
-            px, py = m["foot"](x[0], x[0])
+            px, py = m["foot"](x[0], x[shank])
             return sf["normal"][0] * (px - sf["point"][0]) + sf["normal"][1] * (py - sf["point"][1])
         ev.terminal, ev.direction = True, -1
         return ev
@@ -157,8 +152,8 @@ def simulate(p, max_events=100):
         return m["unlock_value"](x[0], x[1])
     unlock_event.terminal, unlock_event.direction = True, 1
 
-    free_events = ([lock_event] if p["knee_lock"] else []) + [gap_free(s) for s in p["surfaces"]]
-    locked_events = [unlock_event] + [gap_locked(s) for s in p["surfaces"]]
+    free_events = ([lock_event] if p["knee_lock"] else []) + [gap(s, False) for s in p["surfaces"]]
+    locked_events = [unlock_event] + [gap(s, True) for s in p["surfaces"]]
     t, locked = 0.0, False
     events, nfev, samples = [], 0, []
 
