@@ -89,6 +89,17 @@ if(LIMBMATCH_ENABLE_WARNINGS)
   set(LIMBMATCH_WARNINGS -Wall -Wextra -Wpedantic)
 endif()
 
+# Unity builds: each target's sources compiled a batch of files at a time, one
+# translation unit per batch. The JSON library's, CLI11's and GoogleTest's
+# templates are then instantiated and optimised once per batch instead of
+# once per file: a cold build takes about half the CPU. OFF compiles file by
+# file (a one-file change then recompiles only that file).
+option(LIMBMATCH_UNITY_BUILD "Compile each target's sources in unity batches" ${PROJECT_IS_TOP_LEVEL})
+if(LIMBMATCH_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/include/limbmatch/core/version.hpp)
 include(cmake/layers.cmake)
 add_subdirectory(src)

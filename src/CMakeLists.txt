@@ -72,6 +72,9 @@ add_custom_command(
   DEPENDS ${report_script_files} ${PROJECT_SOURCE_DIR}/cmake/embed_scripts.cmake
   COMMENT "Embedding the report's Vega-Lite scripts" VERBATIM)
 
+# The scripts are one long string each: nothing to share with a batch, and
+# compiled on their own they build beside it.
+set_source_files_properties(${report_scripts_source} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 limbmatch_layer(app
   SOURCES app/run.cpp app/results.cpp app/validation.cpp app/report.cpp app/report_nearest.cpp ${report_scripts_source}
   LAYERS io

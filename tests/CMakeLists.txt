@@ -20,32 +20,36 @@ target_precompile_headers(limbmatch_test_pch PRIVATE
   <algorithm> <chrono> <cmath> <filesystem> <fstream> <map> <random> <sstream> <string>
   <thread> <vector>)
 
-# One test program per concept; each links the library. OWN_HEADERS: a
-# program whose compile flags differ from the others' (another library's
-# definitions) and so cannot take the shared precompiled headers.
-function(limbmatch_test name)
+# One test program per layer, each file of it the tests of one concept
+# (search_test.cpp for search). A program compiles its files in a few unity
+# batches (LIMBMATCH_UNITY_BUILD), so GoogleTest's and the JSON library's
+# templates are instantiated once per batch rather than once per file, and
+# links once. OWN_HEADERS: a program whose compile flags differ from the
+# others' (another library's definitions) and so cannot take the shared
+# precompiled headers.
+#
+#   limbmatch_test_program(PROGRAM [OWN_HEADERS] STEM ...)   # tests/STEM.cpp
+function(limbmatch_test_program program)
   cmake_parse_arguments(PARSE_ARGV 1 arg "OWN_HEADERS" "" "")
-  add_executable(${name} ${name}.cpp ${arg_UNPARSED_ARGUMENTS})
-  limbmatch_test_settings(${name})
+  list(TRANSFORM arg_UNPARSED_ARGUMENTS APPEND .cpp)
+  add_executable(${program} ${arg_UNPARSED_ARGUMENTS})
+  limbmatch_test_settings(${program})
   if(NOT arg_OWN_HEADERS)
-    target_precompile_headers(${name} REUSE_FROM limbmatch_test_pch)
+    target_precompile_headers(${program} REUSE_FROM limbmatch_test_pch)
   endif()
-  add_dependencies(${name} limbmatch)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  add_dependencies(${program} limbmatch)
+  gtest_discover_tests(${program} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-limbmatch_test(limb_test)
-limbmatch_test(coefficients_test)
-limbmatch_test(dynamics_test)
-limbmatch_test(modes_test)
-limbmatch_test(cli_coeffs_test)
-limbmatch_test(property_test)
+# The model and the dynamics.
+limbmatch_test_program(model_tests
+  limb_test coefficients_test dynamics_test modes_test cli_coeffs_test property_test)
 include(${CMAKE_CURRENT_LIST_DIR}/simulation.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/search.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/jobs.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/reproduction.cmake)
 # limbmatch serve over real HTTP on loopback (an httplib client).
-limbmatch_test(serve_test OWN_HEADERS)
+limbmatch_test_program(serve_test OWN_HEADERS serve_test)
 target_link_libraries(serve_test PRIVATE PkgConfig::HTTPLIB)
 # schema/openapi.json: valid OpenAPI 3.0 (the specification's JSON Schema,
 # Debian's openapi-specification), and every answer of a real service as the

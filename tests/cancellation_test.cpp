@@ -247,14 +247,7 @@ TEST(Cancellation, RefineStopsInsideTheSolver) {
   }
 }
 
-// Job helpers for the run tests below.
-Job sys_h_job() {
-  Job job;
-  job.source = "sys_h_kinematic.json";
-  job.search = test::load_search_job("problems/sys_h_kinematic.json");
-  job.verify.scenarios = default_verify_scenarios();
-  return job;
-}
+using test::sys_h_job;
 
 // A run cancelled during its verification: search and refinement finished,
 // nothing written.

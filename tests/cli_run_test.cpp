@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 using test::run_cli;
 using test::source_path;
 
-std::string fresh_dir(const std::string& name) { return test::fresh_dir("run", name); }
+std::string run_dir(const std::string& name) { return test::fresh_dir("run", name); }
 
 int validate_with_schema(const std::string& schema, const std::string& instance) {
   const std::string cmd = "/usr/bin/python3 " + source_path("tests/validate_json.py") + " " +
@@ -42,7 +42,7 @@ class ShippedJob : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedJob, RunsAndWritesConformingResults) {
   const std::string job = source_path("problems/" + GetParam());
-  const std::string dir = fresh_dir(GetParam());
+  const std::string dir = run_dir(GetParam());
   const auto r = run_cli("run " + job + " --out " + dir + " --threads 2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(dir + "/results.json"));
@@ -142,7 +142,7 @@ TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
   const std::string job = source_path("problems/sys_h_similar_socket.json");
   Json results[2];
   for (int threads : {1, 2}) {
-    const std::string dir = fresh_dir("threads" + std::to_string(threads));
+    const std::string dir = run_dir("threads" + std::to_string(threads));
     const auto r = run_cli("run " + job + " --out " + dir + " --quiet --threads " +
                            std::to_string(threads));
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -154,7 +154,7 @@ TEST(RunCli, ResultsDoNotDependOnTheThreadCount) {
 }
 
 TEST(RunCli, ReplacesAnEarlierRunsTrajectoriesAndKeepsOtherFiles) {
-  const std::string dir = fresh_dir("rerun");
+  const std::string dir = run_dir("rerun");
   fs::create_directories(dir);
   std::ofstream(dir + "/trajectory_gone_scenario7.csv") << "t\n";
   std::ofstream(dir + "/notes.txt") << "mine\n";
@@ -194,7 +194,7 @@ class RunCliBadJob : public ::testing::TestWithParam<BadJob> {};
 TEST_P(RunCliBadJob, RefusedWithPathExitTwoAndNoOutput) {
   const BadJob& c = GetParam();
   const std::string job = sys_h_job_with(c.edit, c.name);
-  const std::string dir = fresh_dir(c.name);
+  const std::string dir = run_dir(c.name);
   for (const std::string& cmd : {"run " + job + " --out " + dir, "validate " + job}) {
     const auto r = run_cli(cmd);
     EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
@@ -235,7 +235,7 @@ TEST(RunCli, RefusesAHugeGridUnlessForced) {
         j["search"]["max_points"] = 1e6;
       },
       "huge");
-  const std::string dir = fresh_dir("huge");
+  const std::string dir = run_dir("huge");
   const auto r = run_cli("run " + job + " --out " + dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("max_points"), std::string::npos) << r.err;
@@ -264,7 +264,7 @@ TEST(RunCli, UnusableOutIsRefusedBeforeTheSearch) {
 // `NAME.tmp.PID`; the next run into the directory removes it, and keeps a
 // temporary whose writer still runs.
 TEST(RunCli, StaleTemporariesOfAKilledRunAreRemovedByTheNext) {
-  const std::string dir = fresh_dir("stale");
+  const std::string dir = run_dir("stale");
   fs::create_directories(dir);
   // A pid no process has: the largest kill() says does not exist.
   int dead = 4194000;
@@ -330,7 +330,7 @@ Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::m
 // writes nothing.
 void expect_prompt_interrupt(const std::string& name, const std::vector<std::string>& args,
                              std::chrono::milliseconds delay, const std::string& finished) {
-  const std::string log = fresh_dir(name) + ".log";
+  const std::string log = run_dir(name) + ".log";
   const Interrupted r = interrupt_after(args, delay, log);
   ASSERT_GE(r.seconds, 0.0) << name << ": did not stop within 10 s of SIGINT";
   std::printf("[ latency  ] SIGINT to exit, %-12s %.3f s\n", name.c_str(), r.seconds);
@@ -354,7 +354,7 @@ TEST(RunCli, InterruptedRunExitsNonZeroAndWritesNothing) {
         j["verify"] = {{"max_sample", 5000}, {"scenarios", {swing, swing}}};
       },
       "long");
-  const std::string dir = fresh_dir("long");
+  const std::string dir = run_dir("long");
   expect_prompt_interrupt("verification", {"run", job, "--out", dir, "--quiet"},
                           std::chrono::milliseconds(1000), "search; no results written");
   EXPECT_FALSE(fs::exists(dir));
@@ -367,7 +367,7 @@ TEST(RunCli, InterruptedSearchPhaseExitsPromptly) {
         j["search"] = {{"method", "grid"}, {"position_step", 0.0005}, {"mass_step", 0.1}};
       },
       "endless");
-  const std::string dir = fresh_dir("endless");
+  const std::string dir = run_dir("endless");
   expect_prompt_interrupt("search", {"run", job, "--out", dir, "--quiet", "--force"},
                           std::chrono::milliseconds(500), "nothing; no results written");
   EXPECT_FALSE(fs::exists(dir));
@@ -407,7 +407,7 @@ std::string staging_left(const std::string& dir) {
 // never a manifest over files of two runs. The next run cleans up.
 TEST(RunCli, KilledAnyTimeNeverLeavesTwoRunsFilesAsOneSet) {
   const std::string job = job_with_large_trajectories();
-  const std::string dir = fresh_dir("killed");
+  const std::string dir = run_dir("killed");
   const auto first = run_cli("run " + job + " --out " + dir + " --quiet");
   ASSERT_EQ(first.exit_code, 0) << first.err;
   std::string previous;
@@ -453,7 +453,7 @@ TEST(RunCli, KilledAnyTimeNeverLeavesTwoRunsFilesAsOneSet) {
 // whole, with a word on stderr when it came while publishing.
 TEST(RunCli, InterruptedWhileWritingCompletesTheSetOrKeepsThePreviousOne) {
   const std::string job = job_with_large_trajectories();
-  const std::string dir = fresh_dir("interrupted_writing");
+  const std::string dir = run_dir("interrupted_writing");
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run_cli("run " + job + " --out " + dir + " --quiet").exit_code, 0);
   const double run_seconds =

@@ -15,19 +15,7 @@
 namespace limbmatch {
 namespace {
 
-// Paper 2's Sys H design space: every variable in [0, 2x its Sys H value].
-DesignSpace sys_h_space() {
-  DesignSpace s;
-  s.thigh.length = 0.6;
-  s.shank.length = 0.5;
-  s.thigh.fixed.length = 0.6;
-  s.shank.fixed.length = 0.5;
-  s.thigh.free = {{"m1a", {0, 8}, {0, 0.4}, PositionAnchor::joint},
-                  {"m1b", {0, 7}, {0, 0.4}, PositionAnchor::previous}};
-  s.shank.free = {{"m2a", {0, 4}, {0, 0.2}, PositionAnchor::joint},
-                  {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
-  return s;
-}
+using test::sys_h_space;
 
 // The same with fixed parts on both links (a socket and residual limb on the
 // thigh, a foot segment on the shank), so the problem's constants matter.
@@ -88,7 +76,7 @@ std::vector<Objective> objectives(const DesignProblem& p, std::mt19937& rng) {
           closest};
 }
 
-const Coefficients kTarget = coefficients(test::sys_h());
+using test::kTarget;
 
 TEST(DesignProblem, EqualitiesPerLevelHaveFullRankJacobian) {
   // b and h are implied by the fixed lengths: kinematic/similar match a, d,

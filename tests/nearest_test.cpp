@@ -291,7 +291,7 @@ bool has_path(const std::vector<InputProblem>& ps, const std::string& path) {
   return std::any_of(ps.begin(), ps.end(), [&](const InputProblem& p) { return p.path == path; });
 }
 
-std::vector<InputProblem> problems_of(const nlohmann::json& match) {
+std::vector<InputProblem> match_problems(const nlohmann::json& match) {
   nlohmann::json doc = load_json_file(source_path(kShipped));
   doc["match"] = match;
   try {
@@ -304,36 +304,36 @@ std::vector<InputProblem> problems_of(const nlohmann::json& match) {
 
 TEST(NearestJob, BadInputNamesItsPath) {
   using nlohmann::json;
-  EXPECT_TRUE(problems_of({{"level", "nearest"}, {"budget", {{"total_mass", 8.0}}}}).empty());
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"total_mass", -1.0}}}}),
+  EXPECT_TRUE(match_problems({{"level", "nearest"}, {"budget", {{"total_mass", 8.0}}}}).empty());
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budget", {{"total_mass", -1.0}}}}),
                        "match.budget.total_mass"));
   // Below the space's lightest design (3.5 kg of fixed parts).
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"total_mass", 3.0}}}}),
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budget", {{"total_mass", 3.0}}}}),
                        "match.budget.total_mass"));
-  EXPECT_TRUE(problems_of({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 1.0}}}}).empty());
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 0.0}}}}),
+  EXPECT_TRUE(match_problems({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 1.0}}}}).empty());
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budget", {{"prosthesis_mass", 0.0}}}}),
                        "match.budget.prosthesis_mass"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budgets", {5.0, 4.0, 3}}}), "match.budgets"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budgets", {4.0, 5.0, 0}}}), "match.budgets"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budgets", {4.0, 5.0}}}), "match.budgets"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}}), "match"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"},
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budgets", {5.0, 4.0, 3}}}), "match.budgets"));
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budgets", {4.0, 5.0, 0}}}), "match.budgets"));
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budgets", {4.0, 5.0}}}), "match.budgets"));
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}}), "match"));
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"},
                                     {"budget", {{"total_mass", 8.0}, {"prosthesis_mass", 8.0}}}}),
                        "match.budget"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"},
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"},
                                     {"budget", {{"total_mass", 8.0}}},
                                     {"deviation", {{"event_weight", -1.0}}}}),
                        "match.deviation.event_weight"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"},
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"},
                                     {"budget", {{"total_mass", 8.0}}},
                                     {"deviation", {{"measure", "mean"}}}}),
                        "match.deviation.measure"));
-  EXPECT_TRUE(has_path(problems_of({{"level", "nearest"}, {"budget", {{"total_mass", 8.0}}},
+  EXPECT_TRUE(has_path(match_problems({{"level", "nearest"}, {"budget", {{"total_mass", 8.0}}},
                                     {"budget_kind", "total_mass"}}),
                        "match.budget_kind"));
-  EXPECT_TRUE(has_path(problems_of(json("nearest")), "match"));
+  EXPECT_TRUE(has_path(match_problems(json("nearest")), "match"));
   // budget/budgets belong to nearest only.
-  EXPECT_TRUE(has_path(problems_of({{"level", "similar"}, {"budget", {{"total_mass", 8.0}}}}),
+  EXPECT_TRUE(has_path(match_problems({{"level", "similar"}, {"budget", {{"total_mass", 8.0}}}}),
                        "match.budget"));
 }
 

@@ -23,7 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fresh_dir(const std::string& name) { return test::fresh_dir("set", name); }
+std::string set_dir(const std::string& name) { return test::fresh_dir("set", name); }
 
 std::string publish_set(const std::string& dir, const std::string& tag,
                         const std::vector<std::string>& names) {
@@ -40,7 +40,7 @@ bool has_staging(const std::string& dir) {
 }
 
 TEST(OutputSet, PublishesEveryFileAndAManifestThatChecks) {
-  const std::string dir = fresh_dir("publish");
+  const std::string dir = set_dir("publish");
   const std::string id = publish_set(dir, "first", {"a.csv", "results.json"});
   std::string read_id;
   EXPECT_TRUE(check_output_set(dir, &read_id).empty());
@@ -58,7 +58,7 @@ TEST(OutputSet, PublishesEveryFileAndAManifestThatChecks) {
 }
 
 TEST(OutputSet, AFileOfAnotherRunIsFound) {
-  const std::string dir = fresh_dir("mixed");
+  const std::string dir = set_dir("mixed");
   publish_set(dir, "first", {"a.csv", "results.json"});
   std::ofstream(dir + "/a.csv") << "second a.csv\n";
   const auto problems = check_output_set(dir);
@@ -70,7 +70,7 @@ TEST(OutputSet, AFileOfAnotherRunIsFound) {
 }
 
 TEST(OutputSet, ReplacesThePreviousSetsFilesAndKeepsOthers) {
-  const std::string dir = fresh_dir("replace");
+  const std::string dir = set_dir("replace");
   publish_set(dir, "first", {"a.csv", "old_only.csv", "results.json"});
   std::ofstream(dir + "/notes.txt") << "mine\n";
   std::ofstream(dir + "/stale_trajectory.csv") << "t\n";
@@ -89,7 +89,7 @@ TEST(OutputSet, ReplacesThePreviousSetsFilesAndKeepsOthers) {
 // A cancellation while staging, at any point: the previous set stays whole
 // and nothing of the new one is left.
 TEST(OutputSet, CancelledWhileStagingKeepsThePreviousSet) {
-  const std::string dir = fresh_dir("cancel");
+  const std::string dir = set_dir("cancel");
   const std::string first = publish_set(dir, "first", {"a.csv", "results.json"});
   for (int when : {0, 1, 2, 3}) {
     Cancellation cancel;
@@ -123,7 +123,7 @@ TEST(OutputSet, CancelledWhileStagingKeepsThePreviousSet) {
 // A write that fails (here a file-size limit, as a full disk would) throws
 // with the reason, and the previous set stays whole.
 TEST(OutputSet, AFailedWriteKeepsThePreviousSet) {
-  const std::string dir = fresh_dir("full");
+  const std::string dir = set_dir("full");
   const std::string first = publish_set(dir, "first", {"a.csv", "results.json"});
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -157,7 +157,7 @@ TEST(OutputSet, AFailedWriteKeepsThePreviousSet) {
 // What a killed writer left (a temporary, a staging directory) goes with the
 // next set; a living writer's stays.
 TEST(OutputSet, RemovesWhatKilledWritersLeft) {
-  const std::string dir = fresh_dir("stale");
+  const std::string dir = set_dir("stale");
   fs::create_directories(dir);
   int dead = 4194000;  // a pid no process has
   while (::kill(dead, 0) == 0 || errno != ESRCH) --dead;

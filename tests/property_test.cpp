@@ -133,7 +133,7 @@ struct RunDifference {
   double rate = 0.0;        // theta1', phi' [rad/s]
 };
 
-RunDifference compare_runs(const SimResult& a, const SimResult& b) {
+RunDifference run_difference(const SimResult& a, const SimResult& b) {
   RunDifference d;
   d.same_events = a.status == b.status && a.events.size() == b.events.size() &&
                   a.samples.size() == b.samples.size();
@@ -357,7 +357,7 @@ TEST(Property, CoefficientAndBodyPathsAgree) {
     const Scenario sc = eventful_scenario(rng, limb);
     const SimResult a = simulate(limb, sc, DynamicsPath::coefficients);
     const SimResult b = simulate(limb, sc, DynamicsPath::bodies);
-    const RunDifference d = compare_runs(a, b);
+    const RunDifference d = run_difference(a, b);
     EXPECT_TRUE(d.same_events) << to_string(a.status) << " " << a.events.size() << " events vs "
                                << to_string(b.status) << " " << b.events.size();
     if (!d.same_events) continue;
@@ -467,7 +467,7 @@ TEST(Property, ExactFamilyMovesLeaveTheSwingUnchanged) {
       worst_coeff = std::max(worst_coeff, res);
       ASSERT_LE(res, 1e-12) << (full ? "full" : "kinematic") << " move";
       const SimResult r = simulate(mv.limb, sc, DynamicsPath::bodies);
-      const RunDifference d = compare_runs(ref, r);
+      const RunDifference d = run_difference(ref, r);
       EXPECT_TRUE(d.same_events) << (full ? "full" : "kinematic")
                                  << " move: " << to_string(ref.status) << " " << ref.events.size()
                                  << " events vs " << to_string(r.status) << " " << r.events.size();

@@ -19,7 +19,7 @@ namespace {
 
 using test::sys_h_space;
 
-const Coefficients kTarget = coefficients(test::sys_h());
+using test::kTarget;
 
 // Masses (m_a, m_b) at radii ra < rb with first moment S and second moment J
 // (Cramer's rule on [ra rb; ra^2 rb^2]).

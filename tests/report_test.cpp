@@ -33,7 +33,7 @@ using test::source_path;
 // smallest shipped jobs.
 using test::kSanitized;
 
-std::string fresh_dir(const std::string& name) { return test::fresh_dir("report", name); }
+std::string report_dir(const std::string& name) { return test::fresh_dir("report", name); }
 
 int python(const std::string& script, const std::string& args) {
   const std::string cmd = "/usr/bin/python3 " + source_path(script) + " " + args;
@@ -45,7 +45,7 @@ int python(const std::string& script, const std::string& args) {
 class ShippedJobReport : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedJobReport, IsTrueToTheResultsAndDrawsInABrowser) {
-  const std::string dir = fresh_dir(GetParam());
+  const std::string dir = report_dir(GetParam());
   const auto r = run_cli("run " + source_path("problems/" + GetParam()) + " --out " + dir + " --threads 2 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Part of the published set.
@@ -82,7 +82,7 @@ INSTANTIATE_TEST_SUITE_P(Problems, ShippedJobReport, ::testing::ValuesIn(test::s
 // The results directory of one small run, made once per test program.
 const std::string& small_run() {
   static const std::string dir = [] {
-    const std::string d = fresh_dir("small");
+    const std::string d = report_dir("small");
     const auto r = run_cli("run " + source_path("problems/sys_h_full.json") + " --out " + d + " --threads 2 --quiet");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return d;
@@ -153,7 +153,7 @@ TEST(Report, ARunWithoutSolutionsShowsTheReference) {
 }
 
 TEST(Report, FiguresAreWrittenAsSpecsAndSvgs) {
-  const std::string out = fresh_dir("figures");
+  const std::string out = report_dir("figures");
   const auto r = run_cli("report " + small_run() + " --figures " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json printed = Json::parse(r.out);
@@ -174,7 +174,7 @@ TEST(Report, FiguresAreWrittenAsSpecsAndSvgs) {
 }
 
 TEST(Report, ADirectoryWithoutResultsIsBadInput) {
-  const std::string dir = fresh_dir("empty");
+  const std::string dir = report_dir("empty");
   fs::create_directories(dir);
   const auto r = run_cli("report " + dir);
   EXPECT_EQ(r.exit_code, 2);

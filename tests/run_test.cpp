@@ -19,14 +19,7 @@
 namespace limbmatch {
 namespace {
 
-Job sys_h_job() {
-  Job job;
-  job.source = "sys_h_kinematic.json";
-  job.search = test::load_search_job("problems/sys_h_kinematic.json");
-  job.verify.scenarios = default_verify_scenarios();
-  job.verify.threads = job.search.options.threads;
-  return job;
-}
+using test::sys_h_job;
 
 TEST(RunJob, RefusesALargeGridWithOneMessageUnlessForced) {
   Job job = sys_h_job();

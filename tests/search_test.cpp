@@ -33,22 +33,13 @@ const std::map<std::string, Pinned> kPinned = {
     {"dantchev_two_mass_prosthesis.json", {154250, 3904576}},
 };
 
-std::vector<std::filesystem::path> search_jobs() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_path("problems"))) {
-    if (e.path().extension() != ".json") continue;
-    const Json doc = load_json_file(e.path().string());
-    if (doc.is_object() && doc.contains("design")) out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
+// Under AddressSanitizer the three smallest jobs: the code paths are the
+// same, and the largest would take minutes there.
 TEST(SearchRegression, EveryShippedJobHasItsPinnedCount) {
-  const auto jobs = search_jobs();
+  const auto jobs = test::shipped_jobs(true);
   ASSERT_GE(jobs.size(), 2u);
-  for (const auto& path : jobs) {
-    const std::string name = path.filename().string();
+  for (const std::string& name : jobs) {
+    const std::filesystem::path path = test::source_path("problems/" + name);
     Diagnostics diag;
     const SearchJob job = parse_search_job(load_json_file(path.string()), diag);
     ASSERT_TRUE(diag.empty()) << name;

@@ -31,7 +31,7 @@ using test::text;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 
-const Coefficients kTarget = coefficients(test::sys_h());
+using test::kTarget;
 
 TEST(ValidateDesignSpace, SysHIsValid) {
   EXPECT_TRUE(validate(sys_h_space()).empty()) << text(validate(sys_h_space()));

@@ -1,8 +1,3 @@
-# Tests of the simulation layer (limbmatch_test(NAME) builds tests/NAME.cpp).
-limbmatch_test(body_dynamics_test)
-limbmatch_test(dop853_test)
-limbmatch_test(simulate_test)
-limbmatch_test(cli_simulate_test)
-limbmatch_test(impact_test)
-limbmatch_test(event_location_test)
-limbmatch_test(validate_test)
+# Tests of the simulation layer (tests/STEM.cpp), one program.
+limbmatch_test_program(simulation_tests
+  body_dynamics_test dop853_test simulate_test cli_simulate_test impact_test event_location_test validate_test)

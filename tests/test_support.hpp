@@ -134,6 +134,24 @@ inline SearchJob load_search_job(const std::string& relative) {
 
 }  // namespace limbmatch::test
 
+#include "limbmatch/io/job.hpp"
+#include "limbmatch/verify/verify.hpp"
+
+namespace limbmatch::test {
+
+// problems/sys_h_kinematic.json as a run's job, verified on the default
+// scenarios with the search's threads.
+inline Job sys_h_job() {
+  Job job;
+  job.source = "sys_h_kinematic.json";
+  job.search = load_search_job("problems/sys_h_kinematic.json");
+  job.verify.scenarios = default_verify_scenarios();
+  job.verify.threads = job.search.options.threads;
+  return job;
+}
+
+}  // namespace limbmatch::test
+
 #include "limbmatch/io/limb_json.hpp"
 #include "limbmatch/io/simulation_json.hpp"
 
@@ -202,6 +220,9 @@ inline DesignSpace sys_h_space() {
                   {"m2b", {0, 3}, {0, 0.4}, PositionAnchor::previous}};
   return s;
 }
+
+// Sys H's coefficients: the target of the searches on that space.
+inline const Coefficients kTarget = coefficients(sys_h());
 
 }  // namespace limbmatch::test
 

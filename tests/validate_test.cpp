@@ -125,7 +125,7 @@ TEST(ValidateLimb, ConesAndAnthropometry) {
 
 // ---- Scenarios (sim/validate.hpp)
 
-Scenario toe_off() {
+Scenario scenario_with_every_part() {
   Scenario sc;
   sc.initial = {-0.349066, 0.698132, 0.5, 0.0};
   sc.duration = 1.5;
@@ -136,13 +136,13 @@ Scenario toe_off() {
 
 TEST(ValidateScenario, DefaultsAndTheVerificationScenariosAreValid) {
   EXPECT_TRUE(validate(Scenario{}).empty());
-  EXPECT_TRUE(validate(toe_off()).empty()) << text(validate(toe_off()));
+  EXPECT_TRUE(validate(scenario_with_every_part()).empty()) << text(validate(scenario_with_every_part()));
   for (const Scenario& sc : default_verify_scenarios()) EXPECT_TRUE(validate(sc).empty());
 }
 
 TEST(ValidateScenario, OneCasePerRule) {
   const auto with = [](auto edit) {
-    Scenario sc = toe_off();
+    Scenario sc = scenario_with_every_part();
     edit(sc);
     return validate(sc);
   };
@@ -195,7 +195,7 @@ TEST(ValidateScenario, OneCasePerRule) {
 
 TEST(ValidateScenario, SurfacesNamedAsTheirJsonKeys) {
   const auto with = [](Surface s) {
-    Scenario sc = toe_off();
+    Scenario sc = scenario_with_every_part();
     sc.surfaces[1] = s;
     return validate(sc);
   };
@@ -255,7 +255,7 @@ TEST(ValidateVerifyOptions, OneCasePerRule) {
 // ---- Entry checks
 
 TEST(EntryChecks, SimulateRefusesAnInvalidScenarioOrLimb) {
-  Scenario sc = toe_off();
+  Scenario sc = scenario_with_every_part();
   sc.duration = -1.0;
   EXPECT_TRUE(one_problem(refused([&] { simulate(test::sys_h(), sc, DynamicsPath::bodies); },
                                   "simulate"),
@@ -267,11 +267,11 @@ TEST(EntryChecks, SimulateRefusesAnInvalidScenarioOrLimb) {
                           "scenario.duration", "> 0 s"));
   Limb bad = test::sys_h();
   bad.shank.length = 0.0;
-  EXPECT_TRUE(one_problem(refused([&] { simulate(bad, toe_off(), DynamicsPath::bodies); },
+  EXPECT_TRUE(one_problem(refused([&] { simulate(bad, scenario_with_every_part(), DynamicsPath::bodies); },
                                   "simulate"),
                           "limb.shank.length", "> 0 m"));
   // A start hyperextended with the lock on is bad input, not a status.
-  sc = toe_off();
+  sc = scenario_with_every_part();
   sc.initial.knee = -0.2;
   EXPECT_TRUE(one_problem(refused([&] { simulate(sys, sc, ws, r); }, "simulate"),
                           "scenario.initial.knee", ">= 0 rad"));
@@ -282,7 +282,7 @@ TEST(EntryChecks, SimulateRefusesASystemWhoseModelsDisagreeOnGravity) {
   sys.body_model.gravity = 1.62;
   SimWorkspace ws;
   SimResult r;
-  const auto ps = refused([&] { simulate(sys, toe_off(), ws, r); }, "simulate");
+  const auto ps = refused([&] { simulate(sys, scenario_with_every_part(), ws, r); }, "simulate");
   EXPECT_TRUE(one_problem(ps, "system", "9.81 m/s^2 (coefficients) and 1.62 m/s^2 (bodies)"));
 }
 

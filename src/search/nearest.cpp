@@ -20,8 +20,8 @@ namespace limbmatch {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kAccept = 1e-9;      // bound, link and budget violation of an accepted design
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kAcceptedViolation = 1e-9;  // bound, link and budget violation of an accepted design
 constexpr double kLogStep = 1e-4;     // central-difference step in ln c: truncation ~1e-8 of
                                       // the sensitivity, round-off ~1e-12 / 1e-4 = 1e-8
 constexpr std::size_t kRatios = SwingSensitivity::kRatios;
@@ -112,7 +112,7 @@ RefineReport solve_report(Solver solver, const SolverOutcome& out, const DesignV
   r.x = out.x.size() == p.variable_count ? out.x : start;
   r.objective = objective;
   r.max_violation = max_violation(p, r.x);
-  if (r.status == RefineStatus::converged && r.max_violation > kAccept)
+  if (r.status == RefineStatus::converged && r.max_violation > kAcceptedViolation)
     r.status = RefineStatus::infeasible;
   return r;
 }
@@ -230,7 +230,7 @@ std::vector<InputProblem> validate_budgets(const NearestSpec& spec, const Design
   for (const DesignLink* link : {&space.thigh, &space.shank})
     for (const FreeMass& fm : link->free) lightest += fm.mass.lo;
   const double b = spec.budgets.front();
-  if (b < lightest * (1.0 - kAccept))
+  if (b < lightest * (1.0 - kAcceptedViolation))
     out.push_back({spec.sweep ? "budgets" : budget_key(spec.kind),
                    "budget " + format_number(b) + " kg is below the space's lightest design (" +
                        format_number(lightest) + " kg of " + to_string(spec.kind) +
@@ -449,7 +449,7 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
   p.surrogate_weights.assign(result.sensitivity.weights.begin(), result.sensitivity.weights.end());
   LinkInequality budget_row;
   for (const ProblemMass& pm : p.masses) budget_row.vars.push_back(pm.mass_var);
-  budget_row.lo = -kInf;
+  budget_row.lo = -kInfinity;
   budget_row.name = "mass budget";
   p.inequalities.push_back(budget_row);
   const double fixed = fixed_counted(space, spec.kind);
@@ -505,7 +505,7 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
         RefineReport r = solve_report(Solver::nlopt_slsqp, out, x0, p, 0.0, seconds_since(ts));
         r.objective = problem_objective(p, r.x.data());
         if (r.status == RefineStatus::cancelled) result.cancelled = true;
-        if (r.max_violation > kAccept || !std::isfinite(r.objective)) continue;
+        if (r.max_violation > kAcceptedViolation || !std::isfinite(r.objective)) continue;
         candidates.push_back({r.objective, std::move(r)});
       }
       std::stable_sort(candidates.begin(), candidates.end(),
@@ -532,14 +532,14 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
       topts.max_evaluations_derivative_free = options.truth_evaluations;
       topts.objective_tolerance = options.truth_tolerance;
       if (previous) s2.push_back(result.front[*previous].x);
-      double best = kInf;
+      double best = kInfinity;
       DesignVector best_x;
       SwingDeviation best_dev;
       // Candidates are judged as reported: snapped onto the bounds they pass
       // by round-off (an absolute position 1e-16 m past its link's end).
       const auto consider = [&](const DesignVector& raw) {
         const DesignVector x = snapped_to_bounds(space, raw, kReportSnapTolerance);
-        if (max_violation(p, x) > kAccept) return false;
+        if (max_violation(p, x) > kAcceptedViolation) return false;
         const SwingDeviation dev = evaluate(x);
         if (!(dev.value < best)) return false;
         best = dev.value;
@@ -561,7 +561,7 @@ NearestResult solve_nearest(const DesignSpace& space, const Limb& reference, con
         // COBYLA may end a hair outside a constraint: moved back inside, then judged.
         r.x = within_budget(p, r.x, cap);
         r.max_violation = max_violation(p, r.x);
-        if (r.status == RefineStatus::infeasible && r.max_violation <= kAccept) {
+        if (r.status == RefineStatus::infeasible && r.max_violation <= kAcceptedViolation) {
           r.status = RefineStatus::converged;
           r.message += " (ended past a bound by round-off; moved inside)";
         }
