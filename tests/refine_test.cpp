@@ -392,5 +392,34 @@ TEST(RefineModule, IpoptRunsOrSaysWhyNot) {
   EXPECT_EQ(r.x, sys_h);
 }
 
+// A certificate begins at the optimum it checks (start_is_optimum): on each
+// objective Ipopt reaches the same optimum as from its default start, and
+// over the four in fewer iterations.
+TEST(RefineModule, ACertificateBeginsAtTheOptimumItChecks) {
+  SKIP_WITHOUT_IPOPT();
+  const DesignVector sys_h{4.0, 0.2, 3.5, 0.2, 2.0, 0.1, 1.5, 0.2};
+  int cold_iterations = 0, warm_iterations = 0;
+  for (ObjectiveKind kind : {ObjectiveKind::min_mass, ObjectiveKind::max_mass, ObjectiveKind::min_ratio,
+                             ObjectiveKind::max_ratio}) {
+    const Objective obj{kind, {}};
+    const RefineReport slsqp = refine(sys_h_space(), kTarget, {}, obj, sys_h, Solver::nlopt_slsqp, {});
+    ASSERT_EQ(slsqp.status, RefineStatus::converged) << slsqp.message;
+    RefineOptions warm;
+    warm.start_is_optimum = true;
+    const RefineReport cold_cert = refine(sys_h_space(), kTarget, {}, obj, slsqp.x, Solver::ipopt, {});
+    const RefineReport warm_cert = refine(sys_h_space(), kTarget, {}, obj, slsqp.x, Solver::ipopt, warm);
+    ASSERT_EQ(cold_cert.status, RefineStatus::converged) << cold_cert.message;
+    ASSERT_EQ(warm_cert.status, RefineStatus::converged) << warm_cert.message;
+    const double scale = std::max(1.0, std::abs(slsqp.objective));
+    EXPECT_LT(std::abs(warm_cert.objective - slsqp.objective) / scale, 1e-9) << obj.name();
+    EXPECT_LT(std::abs(cold_cert.objective - slsqp.objective) / scale, 1e-9) << obj.name();
+    std::printf("[ measured ] %s certificate: %d iterations from the optimum, %d from Ipopt's start\n",
+                obj.name().c_str(), warm_cert.iterations, cold_cert.iterations);
+    cold_iterations += cold_cert.iterations;
+    warm_iterations += warm_cert.iterations;
+  }
+  EXPECT_LT(warm_iterations, cold_iterations);
+}
+
 }  // namespace
 }  // namespace limbmatch

@@ -174,7 +174,8 @@ SolverOutcome solve_ipopt(const DesignProblem& problem, const std::vector<double
                           constraints_cb,         jacobian_cb,
                           hessian_cb,             should_stop_cb};
   const limbmatch_ipopt_settings settings{std::max(options.objective_tolerance, 1e-10),
-                                          options.equality_tolerance, options.max_iterations};
+                                          options.equality_tolerance, options.max_iterations,
+                                          options.start_is_optimum ? 1 : 0};
   limbmatch_nlp_outcome result{};
   result.x = out.x.data();
   {

@@ -9,7 +9,7 @@
 
 // Raised whenever a struct below or the meaning of a field changes; the module
 // refuses a call of another version (and the loader a module of another).
-#define LIMBMATCH_IPOPT_ABI 2
+#define LIMBMATCH_IPOPT_ABI 3
 #define LIMBMATCH_IPOPT_ENTRY "limbmatch_ipopt_solve"
 
 extern "C" {
@@ -41,6 +41,7 @@ struct limbmatch_ipopt_settings {
   double tol;              // Ipopt's `tol`
   double constr_viol_tol;  // Ipopt's `constr_viol_tol`
   int max_iter;            // Ipopt's `max_iter`, >= 1
+  int warm_start;          // nonzero: x0 is another solver's optimum (begin at it)
 };
 
 enum limbmatch_nlp_status {

@@ -55,12 +55,16 @@ MultistartRefinement refine_multistart(const DesignSpace& space, const Coefficie
     if (progress && *progress) (*progress)(reported);
   };
   // One solve; false when the run must stop (cancelled).
-  const auto run = [&](ObjectiveRefinement& r, std::size_t k, const Start& start, Solver solver) {
+  RefineOptions certifying = options;
+  certifying.start_is_optimum = true;
+  const auto run = [&](ObjectiveRefinement& r, std::size_t k, const Start& start, Solver solver,
+                       bool certificate = false) {
     if (cancelled(cancel)) return false;
     RefineSolve solve;
     solve.start = k;
     solve.grid_index = start.grid_index;
-    solve.report = refine(space, target, match, r.objective, start.x, solver, options, cancel);
+    solve.report = refine(space, target, match, r.objective, start.x, solver,
+                          certificate ? certifying : options, cancel);
     const bool stopped = solve.report.status == RefineStatus::cancelled;
     r.solves.push_back(std::move(solve));
     return !stopped;
@@ -116,7 +120,7 @@ MultistartRefinement refine_multistart(const DesignSpace& space, const Coefficie
     const std::size_t k = best.start;
     const double f_best = best.report.objective;
     for (std::size_t s = 1; s < options.solvers.size(); ++s) {
-      if (!run(r, k, from, options.solvers[s])) {
+      if (!run(r, k, from, options.solvers[s], true)) {
         out.cancelled = true;
         return out;
       }

@@ -177,6 +177,18 @@ void solve(const limbmatch_nlp& nlp, const limbmatch_ipopt_settings& settings,
   // MUMPS over-allocates 1000 % by default; the systems here are tiny.
   o.SetIntegerValue("mumps_mem_percent", 100);
   o.SetStringValue("hessian_approximation", "exact");
+  if (settings.warm_start) {
+    // x0 is another solver's optimum. By default Ipopt moves it 1e-2 inside
+    // its bounds with the barrier parameter at 0.1 and walks back; begin at
+    // it instead, the barrier small and the bound multipliers consistent
+    // with it. On problems/sys_h_kinematic.json's five certificates: 53
+    // iterations instead of 82 (mu_init 1e-4 to 1e-9 gave 53-90), each
+    // optimum the same to 2e-11.
+    o.SetNumericValue("bound_push", 1e-10);
+    o.SetNumericValue("bound_frac", 1e-10);
+    o.SetNumericValue("mu_init", 1e-7);
+    o.SetStringValue("bound_mult_init_method", "mu-based");
+  }
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     set_message(out, "Ipopt initialisation failed");
     return;

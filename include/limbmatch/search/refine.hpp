@@ -62,6 +62,9 @@ struct RefineOptions {
                                         // Ipopt's overall tolerance `tol` is max(this, 1e-10)
   int max_iterations = 500;             // Ipopt iterations; SLSQP function evaluations, >= 1
   int max_evaluations_derivative_free = 20000;  // COBYLA function evaluations, >= 1
+  // The start is another solver's optimum (refine_multistart sets it for its
+  // certificates): Ipopt then begins at it rather than inside the bounds.
+  bool start_is_optimum = false;
 };
 
 enum class RefineStatus {
