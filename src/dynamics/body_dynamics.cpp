@@ -57,6 +57,30 @@ BodyModel body_model(const Limb& limb, double gravity) {
     for (const auto& s : links[i]->segments)
       m.bodies.push_back({i, s.mass, s.com, s.inertia_com});
   }
+  // Each body's products in the order body_terms once formed them per call
+  // ((m r) r + I, (m l1) r, ...): the sums below and in body_terms have the
+  // same bits as when every evaluation multiplied them out.
+  const double l1 = m.l1;
+  for (const Body& b : m.bodies) {
+    const double r = b.distance, mr = b.mass * r;
+    BodyProducts p;
+    p.link = b.link;
+    if (b.link == 0) {
+      p.mass_matrix = mr * r + b.inertia_com;
+      p.moment1 = mr;
+    } else {
+      const double ml1 = b.mass * l1;
+      p.mass_matrix = ml1 * l1;
+      p.coupling = ml1 * r;
+      p.shank_row = mr * r + b.inertia_com;
+      p.moment1 = ml1;
+      p.moment2 = mr;
+      p.coupling_t = mr * l1;
+    }
+    m.m00 += p.mass_matrix;
+    m.m11 += p.shank_row;
+    m.products.push_back(p);
+  }
   return m;
 }
 
@@ -70,29 +94,26 @@ BodyTerms body_terms(const BodyModel& m, const LinkTrig& t, const Vec2& qd) {
   // need only the frames' dot products t1.t2 = cos kappa, t1.u1 = t2.u2 = 0
   // and t2.u1 = -t1.u2 = sin kappa, shared by every body (the right-hand side
   // of every body-path swing; an Eigen 2x2 product per body cost twice this).
+  // The state-free parts (m r^2 + I, m l1 r, ...) are the body's products,
+  // formed once by body_model().
   const double ck = t.cos_kappa(), sk = t.sin_kappa();
-  const double w1 = qd[0] * qd[0], w2 = qd[1] * qd[1], l1 = m.l1, g = m.gravity;
-  double m00 = 0.0, m01 = 0.0, m11 = 0.0, c0 = 0.0, c1 = 0.0, g0 = 0.0, g1 = 0.0;
-  for (const Body& b : m.bodies) {
-    const double r = b.distance, mr = b.mass * r;
-    if (b.link == 0) {
+  const double w1 = qd[0] * qd[0], w2 = qd[1] * qd[1], g = m.gravity;
+  double m01 = 0.0, c0 = 0.0, c1 = 0.0, g0 = 0.0, g1 = 0.0;
+  for (const BodyProducts& p : m.products) {
+    if (p.link == 0) {
       // J = (r t1, 0), J'q' = -r theta1'^2 u1: no velocity product (t1.u1 = 0).
-      m00 += mr * r + b.inertia_com;
-      g0 += mr * g * t.s1;
+      g0 += p.moment1 * g * t.s1;
     } else {
       // J = (l1 t1, r t2), J'q' = -l1 theta1'^2 u1 - r phi'^2 u2.
-      const double ml1 = b.mass * l1;
-      m00 += ml1 * l1;
-      m01 += ml1 * r * ck;
-      m11 += mr * r + b.inertia_com;
-      c0 += ml1 * r * sk * w2;   // l1 t1 . (-r phi'^2 u2)
-      c1 -= mr * l1 * sk * w1;   // r t2 . (-l1 theta1'^2 u1)
-      g0 += ml1 * g * t.s1;
-      g1 += mr * g * t.s2;
+      m01 += p.coupling * ck;
+      c0 += p.coupling * sk * w2;    // l1 t1 . (-r phi'^2 u2)
+      c1 -= p.coupling_t * sk * w1;  // r t2 . (-l1 theta1'^2 u1)
+      g0 += p.moment1 * g * t.s1;
+      g1 += p.moment2 * g * t.s2;
     }
   }
   BodyTerms T;
-  T.mass << m00, m01, m01, m11;
+  T.mass << m.m00, m01, m01, m.m11;
   T.velocity = {c0, c1};
   T.gravity = {g0, g1};
   return T;
@@ -116,11 +137,24 @@ Vec2 body_free_accelerations(const BodyModel& m, const LinkTrig& t, const Vec2& 
 
 double body_locked_acceleration(const BodyModel& m, double theta1, double omega,
                                 const JointTorques& tau) {
-  const Vec2 one(1.0, 1.0);
-  const BodyTerms T = body_terms(m, {theta1, theta1}, {omega, omega});
+  // The free equations at q = (theta, theta) projected on 1 = (1, 1):
+  // 1^T (Q - C - G) / 1^T M 1, with body_terms' sums of a straight leg. Its
+  // velocity terms vanish (sin kappa = s c - c s is exactly zero) and so
+  // drop out, whatever omega is; the rest are body_terms' own products.
+  static_cast<void>(omega);
+  const LinkTrig t = link_trig({theta1, theta1});
+  const double ck = t.cos_kappa(), g = m.gravity;
+  double m01 = 0.0, g0 = 0.0, g1 = 0.0;
+  for (const BodyProducts& p : m.products) {
+    g0 += p.moment1 * g * t.s1;
+    if (p.link != 0) {
+      m01 += p.coupling * ck;
+      g1 += p.moment2 * g * t.s2;
+    }
+  }
   // The knee torque is internal to the rigid leg: it drops out of 1^T Q.
-  return one.dot(body_generalized_forces(tau) - T.velocity - T.gravity) /
-         one.dot(T.mass * one);
+  const Vec2 Q = body_generalized_forces(tau);
+  return ((Q[0] - g0) + (Q[1] - g1)) / ((m.m00 + m01) + (m01 + m.m11));
 }
 
 double body_unlock_knee_acceleration(const BodyModel& m, double theta1, double omega,

@@ -9,7 +9,18 @@
 
 namespace limbmatch {
 
-JsonWriter::JsonWriter(std::ostream& os, int indent) : os_(os), out_(os.rdbuf()), indent_(indent) {}
+JsonWriter::JsonWriter(std::ostream& os, int indent) : os_(os), out_(os.rdbuf()), indent_(indent) {
+  buffer_.reserve(kFlushBytes + 4096);
+}
+
+JsonWriter::~JsonWriter() { flush(); }
+
+void JsonWriter::flush() {
+  if (buffer_.empty()) return;
+  const auto n = static_cast<std::streamsize>(buffer_.size());
+  if (out_ == nullptr || out_->sputn(buffer_.data(), n) != n) os_.setstate(std::ios::badbit);
+  buffer_.clear();
+}
 
 
 void JsonWriter::newline(std::size_t depth) {
@@ -83,6 +94,7 @@ void JsonWriter::end_object() {
   stack_.pop_back();
   if (!empty) newline(stack_.size());
   put('}');
+  top_level_done();
 }
 
 void JsonWriter::end_array() {
@@ -91,6 +103,7 @@ void JsonWriter::end_array() {
   stack_.pop_back();
   if (!empty) newline(stack_.size());
   put(']');
+  top_level_done();
 }
 
 void JsonWriter::value(const Json& v) {
@@ -98,6 +111,7 @@ void JsonWriter::value(const Json& v) {
   const std::string text = v.dump(indent_);
   if (indent_ <= 0 || stack_.empty()) {
     write(text);
+    top_level_done();
     return;
   }
   // dump() lays the value out from column 0; every newline in it is layout
@@ -116,6 +130,7 @@ void JsonWriter::number(double x) {
   before_value();
   if (!std::isfinite(x)) {
     write("null");
+    top_level_done();
     return;
   }
   // nlohmann's own formatting (Grisu2 and its layout), so that the text is
@@ -123,11 +138,13 @@ void JsonWriter::number(double x) {
   std::array<char, 64> buf;
   const char* end = nlohmann::detail::to_chars(buf.data(), buf.data() + buf.size(), x);
   write({buf.data(), static_cast<std::size_t>(end - buf.data())});
+  top_level_done();
 }
 
 void JsonWriter::boolean(bool b) {
   before_value();
   write(b ? "true" : "false");
+  top_level_done();
 }
 
 void JsonWriter::members(const Json& object) {

@@ -169,17 +169,39 @@ class Dop853 {
     ([&] { if constexpr (T[Row][J] != 0.0) sum += T[Row][J] * k_[J][i]; }(), ...);
     return sum;
   }
-  // x0 + h sum_j A[Row][j] k[j] over the first Count stages.
-  template <std::size_t Row, std::size_t Count>
+  // The stage sums sum_j A[S][j] k[j] (S = 1..12) and the two error
+  // estimators' sum_j E[r][j] k[j] are accumulated column by column, each
+  // stage's k[j] added to every later sum as soon as it is known: the same
+  // additions in the same order as summing each row when its stage comes
+  // (the same bits), but only the last term of a stage's sum stays between
+  // one evaluation of the system and the next; the others overlap it.
+  template <std::size_t J, std::size_t... S>
+  void add_column(std::index_sequence<S...>) {
+    for (std::size_t i = 0; i < N; ++i) {
+      const double kj = k_[J][i];
+      ([&] {
+        if constexpr (S > J && dop853_tableau::kA[S][J] != 0.0)
+          acc_[S][i] += dop853_tableau::kA[S][J] * kj;
+      }(), ...);
+      if constexpr (dop853_tableau::kE[0][J] != 0.0) err5_[i] += dop853_tableau::kE[0][J] * kj;
+      if constexpr (dop853_tableau::kE[1][J] != 0.0) err3_[i] += dop853_tableau::kE[1][J] * kj;
+    }
+  }
+  template <std::size_t J>
+  void add_column() {
+    add_column<J>(std::make_index_sequence<13>{});
+  }
+  // x0 + h (the accumulated sum of row S).
+  template <std::size_t S>
   void stage_state(double h, State& y) const {
-    for (std::size_t i = 0; i < N; ++i)
-      y[i] = x_[i] + h * weighted<dop853_tableau::kA, Row>(i, std::make_index_sequence<Count>{});
+    for (std::size_t i = 0; i < N; ++i) y[i] = x_[i] + h * acc_[S][i];
   }
   template <std::size_t S>
   void stage(const System& sys, double t0, double h) {
     State y;
-    stage_state<S, S>(h, y);
+    stage_state<S>(h, y);
     sys(y, k_[S], t0 + dop853_tableau::kC[S] * h);
+    add_column<S>();
   }
   template <std::size_t... S>
   void stages(const System& sys, double t0, double h, std::index_sequence<S...>) {
@@ -189,9 +211,14 @@ class Dop853 {
   // Stages 1..11, the 8th-order solution (row 12 of the tableau) and its
   // derivative k[12].
   void trial_step(const System& sys, double h, State& x_new) {
+    for (State& a : acc_) a.fill(0.0);
+    err5_.fill(0.0);
+    err3_.fill(0.0);
+    add_column<0>();
     stages(sys, t_, h, std::make_index_sequence<11>{});
-    stage_state<12, 12>(h, x_new);
+    stage_state<12>(h, x_new);
     sys(x_new, k_[12], t_ + h);
+    add_column<12>();
   }
 
   // Hairer's starting step (Solving ODEs I, sec. II.4), in scipy's form:
@@ -219,11 +246,10 @@ class Dop853 {
 
   double error_norm(double h, const State& x_new) const {
     double e5 = 0.0, e3 = 0.0;
-    const auto seq = std::make_index_sequence<13>{};
     for (std::size_t i = 0; i < N; ++i) {
       const double scale = atol_ + rtol_ * std::max(std::abs(x_[i]), std::abs(x_new[i]));
-      const double d5 = weighted<dop853_tableau::kE, 0>(i, seq) / scale;
-      const double d3 = weighted<dop853_tableau::kE, 1>(i, seq) / scale;
+      const double d5 = err5_[i] / scale;
+      const double d3 = err3_[i] / scale;
       e5 += d5 * d5;
       e3 += d3 * d3;
     }
@@ -271,6 +297,8 @@ class Dop853 {
   bool have_f_ = false;  // k_[0] holds f(t_, x_)
   bool dense_ready_ = false;
   std::array<State, 16> k_{};
+  std::array<State, 13> acc_{};  // the stage sums of the trial step (row S in acc_[S])
+  State err5_{}, err3_{};        // the error estimators' sums
   State k_old0_{};  // first stage of the last step (k_[0] is the next one's)
   std::array<State, 7> F_{};
   std::optional<System> system_;

@@ -83,7 +83,8 @@ struct Rhs {
 
   void operator()(const State& x, State& dx, double t) const {
     ++*evaluations;
-    const JointTorques tau = torques_at(sc->torques, t);
+    // A passive swing (no table) skips the call: this runs ~1000 times a swing.
+    const JointTorques tau = sc->torques.empty() ? JointTorques{} : torques_at(sc->torques, t);
     dx[0] = x[2];
     dx[1] = x[3];
     if (locked) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -138,10 +139,15 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
     tbb::parallel_for(std::size_t{0}, designs.size(), [&](std::size_t i) {
       Worker& w = workers.local();
       std::vector<ScenarioComparison> comparisons;
+      comparisons.reserve(options.scenarios.size());
+      // One system per design, built again only for a scenario of another
+      // gravity (the scenarios usually share theirs).
+      std::optional<SwingSystem> system;
       for (std::size_t s = 0; s < options.scenarios.size() && !cancelled(cancel); ++s) {
         const Scenario& sc = options.scenarios[s];
-        const SwingSystem system = swing_system(designs[i], sc.gravity, options.path);
-        simulate(system, sc, w.workspace, w.result, cancel);
+        if (!system || system->coefficient_model.gravity != sc.gravity)
+          system = swing_system(designs[i], sc.gravity, options.path);
+        simulate(*system, sc, w.workspace, w.result, cancel);
         comparisons.push_back(compare_runs(w.result, reference_runs[s]));
       }
       // A design whose simulations were cut short is not judged.

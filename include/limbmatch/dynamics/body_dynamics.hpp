@@ -24,12 +24,28 @@ struct Body {
   double inertia_com = 0.0;  // about its own centre of mass [kg m^2], >= 0 (0 for a point)
 };
 
+// One body's constant factors in the sums of body_terms (derived from its
+// Body by body_model()).
+struct BodyProducts {
+  int link = 0;
+  double mass_matrix = 0.0;  // m r^2 + I_c (thigh) or m l1^2 (shank) on theta1's row [kg m^2]
+  double coupling = 0.0;     // shank: m l1 r, the factor of cos kappa [kg m^2]
+  double shank_row = 0.0;    // shank: m r^2 + I_c on phi's row [kg m^2]
+  double moment1 = 0.0;      // m r (thigh) or m l1 (shank): the factor of g sin theta1 [kg m]
+  double moment2 = 0.0;      // shank: m r, the factor of g sin phi [kg m]
+  double coupling_t = 0.0;   // shank: m r l1 (the velocity term's other order) [kg m^2]
+};
+
 // The limb as a list of bodies (built once; evaluating it never allocates).
+// `products` and the two constant mass-matrix entries are derived from
+// `bodies` by body_model(): build the model again after changing a body.
 struct BodyModel {
   std::vector<Body> bodies;
   double l1 = 0.0;        // thigh length [m], > 0
   double l2 = 0.0;        // shank length [m], > 0
   double gravity = 9.81;  // [m/s^2], >= 0 (simulated: the scenario's, simulate() checks)
+  std::vector<BodyProducts> products;  // one per body, in the same order
+  double m00 = 0.0, m11 = 0.0;         // sums of the mass_matrix and shank_row products
 };
 
 BodyModel body_model(const Limb& limb, double gravity = 9.81);

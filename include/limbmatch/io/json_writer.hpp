@@ -15,6 +15,11 @@
 // Keys are written in the order given: to reproduce dump()'s text for
 // nlohmann::json (whose objects sort their keys) give them sorted, e.g. by
 // iterating a Json object's items() (members() does that).
+//
+// The text is gathered in the writer's own buffer and handed to the stream
+// in large pieces (when the buffer fills, when the document is complete, and
+// on destruction): a character at a time, a synchronised std::cout costs a
+// C stdio call per character, most of a simulation answer's writing time.
 #pragma once
 
 #include <ostream>
@@ -30,6 +35,9 @@ class JsonWriter {
  public:
   // indent < 0: compact, as dump() without indentation.
   explicit JsonWriter(std::ostream& os, int indent = 2);
+  ~JsonWriter();
+  JsonWriter(const JsonWriter&) = delete;
+  JsonWriter& operator=(const JsonWriter&) = delete;
 
   void begin_object();
   void end_object();
@@ -51,6 +59,10 @@ class JsonWriter {
   // Whether every object and array begun has been ended.
   bool complete() const { return stack_.empty() && started_; }
 
+  // Hands the buffered text to the stream (done by itself when the document
+  // is complete).
+  void flush();
+
  private:
   struct Level {
     bool object = false;
@@ -59,20 +71,23 @@ class JsonWriter {
   void before_value();  // separator, newline and indentation for a new value
   void newline(std::size_t depth);
   void spaces(std::size_t n);
-  // Straight to the stream's buffer (no sentry per character); a failed
-  // write sets the stream's badbit, as the stream's own would.
-  void put(char c) {
-    if (out_ == nullptr || out_->sputc(c) == std::char_traits<char>::eof())
-      os_.setstate(std::ios::badbit);
-  }
+  // Into the writer's buffer; flush() hands it to the stream's buffer (no
+  // sentry), and a failed write sets the stream's badbit, as the stream's
+  // own would.
+  void put(char c) { buffer_.push_back(c); }
   void write(std::string_view text) {
-    const auto n = static_cast<std::streamsize>(text.size());
-    if (out_ == nullptr || out_->sputn(text.data(), n) != n) os_.setstate(std::ios::badbit);
+    buffer_.append(text);
+    if (buffer_.size() >= kFlushBytes) flush();
   }
+  void top_level_done() {
+    if (stack_.empty()) flush();
+  }
+  static constexpr std::size_t kFlushBytes = std::size_t{1} << 16;
 
   std::ostream& os_;
   std::streambuf* out_;
   int indent_;
+  std::string buffer_;  // text not yet handed to the stream
   std::string spaces_;  // indentation, written in one piece
   std::vector<Level> stack_;
   bool after_key_ = false;
