@@ -1,6 +1,7 @@
 #include "limbmatch/dynamics/body_dynamics.hpp"
 
 #include "limbmatch/dynamics/link_trig.hpp"
+#include "link_trig_inline.hpp"
 
 #include <cmath>
 
@@ -88,7 +89,12 @@ BodyTerms body_terms(const BodyModel& m, const Vec2& q, const Vec2& qd) {
   return body_terms(m, link_trig(q), qd);
 }
 
-BodyTerms body_terms(const BodyModel& m, const LinkTrig& t, const Vec2& qd) {
+namespace {
+
+// body_terms itself, inlined into the free accelerations (the right-hand
+// side) so that its sums need no call and no trip through memory.
+[[gnu::always_inline]] inline BodyTerms terms(const BodyModel& m, const LinkTrig& t,
+                                              const Vec2& qd) {
   // Each body's m J^T J, m J^T J'q' and m g J^T y written out: a body's
   // Jacobian columns are r t1 (thigh) or l1 t1 and r t2 (shank), so its terms
   // need only the frames' dot products t1.t2 = cos kappa, t1.u1 = t2.u2 = 0
@@ -119,20 +125,37 @@ BodyTerms body_terms(const BodyModel& m, const LinkTrig& t, const Vec2& qd) {
   return T;
 }
 
+}  // namespace
+
+BodyTerms body_terms(const BodyModel& m, const LinkTrig& t, const Vec2& qd) {
+  return terms(m, t, qd);
+}
+
 Vec2 body_generalized_forces(const JointTorques& tau) {
   // Power tau_hip theta1' + tau_knee (theta1' - phi') = Q . q'.
   return {tau.hip + tau.knee, -tau.knee};
 }
 
+namespace {
+
+[[gnu::always_inline]] inline Vec2 free_acc(const BodyModel& m, const LinkTrig& t, const Vec2& qd,
+                                            const JointTorques& tau) {
+  const BodyTerms T = terms(m, t, qd);
+  // body_generalized_forces(tau), written here so that it is no call.
+  const Vec2 Q(tau.hip + tau.knee, -tau.knee);
+  return solve2(T.mass, Q - T.velocity - T.gravity);
+}
+
+}  // namespace
+
 Vec2 body_free_accelerations(const BodyModel& m, const Vec2& q, const Vec2& qd,
                              const JointTorques& tau) {
-  return body_free_accelerations(m, link_trig(q), qd, tau);
+  return free_acc(m, detail::link_trig_inline(q), qd, tau);
 }
 
 Vec2 body_free_accelerations(const BodyModel& m, const LinkTrig& t, const Vec2& qd,
                              const JointTorques& tau) {
-  const BodyTerms T = body_terms(m, t, qd);
-  return solve2(T.mass, body_generalized_forces(tau) - T.velocity - T.gravity);
+  return free_acc(m, t, qd, tau);
 }
 
 double body_locked_acceleration(const BodyModel& m, double theta1, double omega,
@@ -142,7 +165,7 @@ double body_locked_acceleration(const BodyModel& m, double theta1, double omega,
   // velocity terms vanish (sin kappa = s c - c s is exactly zero) and so
   // drop out, whatever omega is; the rest are body_terms' own products.
   static_cast<void>(omega);
-  const LinkTrig t = link_trig({theta1, theta1});
+  const LinkTrig t = detail::link_trig_inline({theta1, theta1});
   const double ck = t.cos_kappa(), g = m.gravity;
   double m01 = 0.0, g0 = 0.0, g1 = 0.0;
   for (const BodyProducts& p : m.products) {

@@ -1,6 +1,7 @@
 #include "limbmatch/dynamics/dynamics.hpp"
 
 #include "limbmatch/dynamics/link_trig.hpp"
+#include "link_trig_inline.hpp"
 
 #include <cmath>
 
@@ -28,13 +29,12 @@ Vec2 gravity_terms(const Coefficients& c, const Vec2& q, double gravity) {
 
 Vec2 generalized_forces(const JointTorques& tau) { return {tau.hip + tau.knee, -tau.knee}; }
 
-Vec2 free_accelerations(const SwingModel& m, const Vec2& q, const Vec2& qd,
-                        const JointTorques& tau) {
-  return free_accelerations(m, link_trig(q), qd, tau);
-}
+namespace {
 
-Vec2 free_accelerations(const SwingModel& m, const LinkTrig& t, const Vec2& qd,
-                        const JointTorques& tau) {
+// The free accelerations at known link trigonometry, inlined into both
+// overloads (the right-hand side: no call and no memory trip of its own).
+[[gnu::always_inline]] inline Vec2 free_acc(const SwingModel& m, const LinkTrig& t, const Vec2& qd,
+                                            const JointTorques& tau) {
   const Coefficients& c = m.coeffs;
   // The knee's sine and cosine from the two links' (this is the
   // integrator's right-hand side; the trigonometry is most of its cost).
@@ -46,6 +46,18 @@ Vec2 free_accelerations(const SwingModel& m, const LinkTrig& t, const Vec2& qd,
   const double bc = c.b * cs;
   const double det = c.f * c.a - bc * bc;
   return {(c.a * r1 - bc * r2) / det, (c.f * r2 - bc * r1) / det};
+}
+
+}  // namespace
+
+Vec2 free_accelerations(const SwingModel& m, const Vec2& q, const Vec2& qd,
+                        const JointTorques& tau) {
+  return free_acc(m, detail::link_trig_inline(q), qd, tau);
+}
+
+Vec2 free_accelerations(const SwingModel& m, const LinkTrig& t, const Vec2& qd,
+                        const JointTorques& tau) {
+  return free_acc(m, t, qd, tau);
 }
 
 double locked_acceleration(const SwingModel& m, double theta1, const JointTorques& tau) {

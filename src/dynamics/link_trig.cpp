@@ -1,18 +1,9 @@
 #include "limbmatch/dynamics/link_trig.hpp"
 
-#include <emmintrin.h>
-
-#include <sleef.h>
+#include "link_trig_inline.hpp"
 
 namespace limbmatch {
 
-LinkTrig link_trig(const Vec2& q) {
-  // The dispatcher picks the widest instruction set the processor has.
-  const Sleef___m128d_2 sc = Sleef_sincosd2_u10(_mm_set_pd(q[1], q[0]));
-  alignas(16) double s[2], c[2];
-  _mm_store_pd(s, sc.x);
-  _mm_store_pd(c, sc.y);
-  return {s[0], c[0], s[1], c[1]};
-}
+LinkTrig link_trig(const Vec2& q) { return detail::link_trig_inline(q); }
 
 }  // namespace limbmatch
