@@ -74,14 +74,16 @@ inline JointForces forces_of(const SwingSystem& s, const Vec2& q, const Vec2& qd
 }
 
 // The integrated right-hand side. Copied by value into the steppers; counts
-// through a pointer.
+// through a pointer. Inlined into every stage of the stepper, so that the
+// stage sums are scheduled around the dynamics' call and the state stays in
+// registers (a fifth of a body-path swing's time when it was a call).
 struct Rhs {
   const SwingSystem* sys;
   const Scenario* sc;
   bool locked;
   long* evaluations;
 
-  void operator()(const State& x, State& dx, double t) const {
+  [[gnu::always_inline]] void operator()(const State& x, State& dx, double t) const {
     ++*evaluations;
     // A passive swing (no table) skips the call: this runs ~1000 times a swing.
     const JointTorques tau = sc->torques.empty() ? JointTorques{} : torques_at(sc->torques, t);
