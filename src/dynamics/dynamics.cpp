@@ -97,7 +97,8 @@ Vec2 foot_position(const SwingModel& m, const Vec2& q) {
 }
 
 Vec2 foot_position(const SwingModel& m, const LinkTrig& t) {
-  return m.l1 * along1(t) + m.l2 * along2(t);
+  // l1 along1 + l2 along2 in scalars (see joint_forces).
+  return {m.l1 * t.s1 + m.l2 * t.s2, m.l1 * -t.c1 + m.l2 * -t.c2};
 }
 
 Mat2 foot_jacobian(const SwingModel& m, const Vec2& q) {
@@ -113,17 +114,24 @@ JointForces joint_forces(const SwingModel& m, const Vec2& q, const Vec2& qd, con
 
 JointForces joint_forces(const SwingModel& m, const LinkTrig& t, const Vec2& qd, const Vec2& qdd) {
   const Coefficients& c = m.coeffs;
-  // Second derivative of a link's unit vector: u'' = theta'' t - theta'^2 u.
-  const Vec2 u1 = along1(t), t1 = across1(t);
-  const Vec2 u2 = along2(t), t2 = across2(t);
-  const Vec2 u1dd = qdd[0] * t1 - qd[0] * qd[0] * u1;
-  const Vec2 u2dd = qdd[1] * t2 - qd[1] * qd[1] * u2;
-  const Vec2 up(0.0, 1.0);
+  // Second derivative of a link's unit vector: u'' = theta'' t - theta'^2 u,
+  // with u1 = (s1, -c1), t1 = (c1, s1) and the same for the shank. Written
+  // in scalars, the same operations in the same order as the 2-vector
+  // expressions: those built their vectors from the LinkTrig's separate
+  // numbers in halves and read them back whole (a store-forwarding stall
+  // that was most of a sample's force time).
+  const double w1 = qd[0] * qd[0], w2 = qd[1] * qd[1];
+  const double a1x = qdd[0] * t.c1 - w1 * t.s1, a1y = qdd[0] * t.s1 - w1 * -t.c1;
+  const double a2x = qdd[1] * t.c2 - w2 * t.s2, a2y = qdd[1] * t.s2 - w2 * -t.c2;
+  // The weight terms c g up, up = (0, 1).
+  const double kg = c.k * m.gravity, sg = c.s * m.gravity, sl1 = c.s * m.l1;
+  const double hx = (c.e * a1x + c.d * a2x) + kg * 0.0, hy = (c.e * a1y + c.d * a2y) + kg;
+  const double kx = (sl1 * a1x + c.d * a2x) + sg * 0.0, ky = (sl1 * a1y + c.d * a2y) + sg;
   JointForces F;
-  F.hip = c.e * u1dd + c.d * u2dd + c.k * m.gravity * up;
-  F.knee = c.s * m.l1 * u1dd + c.d * u2dd + c.s * m.gravity * up;
-  F.hip_link = {F.hip.dot(u1), F.hip.dot(t1)};
-  F.knee_link = {F.knee.dot(u2), F.knee.dot(t2)};
+  F.hip = {hx, hy};
+  F.knee = {kx, ky};
+  F.hip_link = {hx * t.s1 + hy * -t.c1, hx * t.c1 + hy * t.s1};
+  F.knee_link = {kx * t.s2 + ky * -t.c2, kx * t.c2 + ky * t.s2};
   return F;
 }
 

@@ -105,7 +105,7 @@ class Driver {
   // surface i.
   GuardValue guard(int i, const State& x, double t) const {
     if (i == 0) {
-      if (locked_) return {-unlock_acc(sys_, x[0], x[2], torques_at(sc_.torques, t)), 0.0};
+      if (locked_) return {-unlock_acc(sys_, x[0], x[2], torques_of(sc_, t)), 0.0};
       return {x[0] - x[1], x[2] - x[3]};
     }
     // Foot position and velocity from one sine-cosine of both angles (this
@@ -133,7 +133,7 @@ class Driver {
   }
 
   Vec2 accelerations(const State& x, double t) const {
-    const JointTorques tau = torques_at(sc_.torques, t);
+    const JointTorques tau = torques_of(sc_, t);
     if (locked_) {
       const double a = locked_acc(sys_, x[0], x[2], tau);
       return {a, a};
@@ -152,10 +152,10 @@ class Driver {
     const Vec2 qd = qd_of(x);
     Vec2 qdd;
     if (locked_) {
-      const double a = locked_acc(sys_, x[0], x[2], torques_at(sc_.torques, t));
+      const double a = locked_acc(sys_, x[0], x[2], torques_of(sc_, t));
       qdd = {a, a};
     } else {
-      qdd = free_acc(sys_, tr, qd, torques_at(sc_.torques, t));
+      qdd = free_acc(sys_, tr, qd, torques_of(sc_, t));
     }
     s.theta1_acc = qdd[0];
     s.phi_acc = qdd[1];
@@ -273,7 +273,7 @@ class Driver {
             apply_lock();
             acted = true;
           }
-        } else if (unlock_acc(sys_, x_[0], x_[2], torques_at(sc_.torques, t_)) > 0.0) {
+        } else if (unlock_acc(sys_, x_[0], x_[2], torques_of(sc_, t_)) > 0.0) {
           apply_unlock();
           acted = true;
         }

@@ -17,6 +17,12 @@ inline Vec2 q_of(const State& x) { return {x[0], x[1]}; }
 inline Vec2 qd_of(const State& x) { return {x[2], x[3]}; }
 inline SwingState swing_state(const State& x) { return {x[0], x[1], x[2], x[3]}; }
 
+// The scenario's joint torques at t; a passive swing (no table, the usual
+// case) makes no call: this runs at every evaluation and sample.
+inline JointTorques torques_of(const Scenario& sc, double t) {
+  return sc.torques.empty() ? JointTorques{} : torques_at(sc.torques, t);
+}
+
 inline Vec2 free_acc(const SwingSystem& s, const Vec2& q, const Vec2& qd, const JointTorques& tau) {
   return s.path == DynamicsPath::coefficients
              ? free_accelerations(s.coefficient_model, q, qd, tau)
@@ -85,8 +91,7 @@ struct Rhs {
 
   [[gnu::always_inline]] void operator()(const State& x, State& dx, double t) const {
     ++*evaluations;
-    // A passive swing (no table) skips the call: this runs ~1000 times a swing.
-    const JointTorques tau = sc->torques.empty() ? JointTorques{} : torques_at(sc->torques, t);
+    const JointTorques tau = torques_of(*sc, t);
     dx[0] = x[2];
     dx[1] = x[3];
     if (locked) {
