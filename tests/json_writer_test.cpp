@@ -95,6 +95,25 @@ TEST(JsonWriter, LargeArrayElementByElement) {
   EXPECT_EQ(Json::parse(out.str()), expected);
 }
 
+// The writer gathers its text but hands a large document to the stream
+// while it is still being written (its buffer stays bounded), and the whole
+// text once it is complete, with the writer still alive.
+TEST(JsonWriter, HandsALargeDocumentToTheStreamInPieces) {
+  std::ostringstream out;
+  JsonWriter w(out, 2);
+  w.begin_array();
+  Json expected = Json::array();
+  for (int i = 0; i < 20000; ++i) {
+    w.number(0.1 * i);
+    expected.push_back(0.1 * i);
+  }
+  const std::size_t before_end = out.view().size();
+  EXPECT_GT(before_end, 0u);
+  EXPECT_LT(before_end, expected.dump(2).size());
+  w.end_array();
+  EXPECT_EQ(out.str(), expected.dump(2));
+}
+
 // number() and boolean() write what dump() writes for the same scalar.
 TEST(JsonWriter, ScalarsAsDumpWritesThem) {
   for (double x : {0.0, -0.0, 2.0, -3.5, 0.1, 1e-5, 1.5e-4, 123456789012345680.0, 1e15, 1e16,
