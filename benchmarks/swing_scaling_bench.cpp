@@ -128,6 +128,37 @@ void BM_RhsBodies(benchmark::State& state) {
 }
 BENCHMARK(BM_RhsBodies);
 
+// The same right-hand sides chained: each evaluation's state takes a step
+// along the last one's accelerations, as an integrator's stages do, so
+// their latency is measured rather than the throughput of independent
+// evaluations that the loops above let the processor overlap. DOP853's
+// evaluations form such a chain (a stage's state needs the last stage's
+// derivative): evaluations x this cost is the bound a serial swing can reach.
+template <class Model, class Accelerations>
+void chained(benchmark::State& state, const Model& m, Accelerations accelerations) {
+  Vec2 q(0.3, -0.2), qd(1.0, 2.0);
+  for (auto _ : state) {
+    const Vec2 qdd = accelerations(m, q, qd);
+    // A step too small to move the state: the next evaluation waits for it.
+    q += 1e-300 * qdd;
+  }
+  benchmark::DoNotOptimize(q);
+}
+
+void BM_RhsCoefficientsChained(benchmark::State& state) {
+  chained(state, swing_model(sys_h()), [](const SwingModel& m, const Vec2& q, const Vec2& qd) {
+    return free_accelerations(m, q, qd);
+  });
+}
+BENCHMARK(BM_RhsCoefficientsChained);
+
+void BM_RhsBodiesChained(benchmark::State& state) {
+  chained(state, body_model(sys_h()), [](const BodyModel& m, const Vec2& q, const Vec2& qd) {
+    return body_free_accelerations(m, q, qd);
+  });
+}
+BENCHMARK(BM_RhsBodiesChained);
+
 // Two point masses at r0 < r1 with first moment S and second moment J.
 bool two_masses(double S, double J, double r0, double r1, std::vector<PointMass>& out) {
   const double m1 = (J - r0 * S) / (r1 * (r1 - r0));

@@ -362,6 +362,11 @@ def bound_figures(fig):
             cost = fig.get(f"rhs_{path}{kind}_s")
             if cost and ev:
                 fig[f"swing_{path}_bound{kind}_s"] = cost["median"] * ev
+            # The same at the RHS's latency (BM_Rhs*Chained): the bound of a
+            # chain of evaluations, as an integrator's stages are.
+            cost = fig.get(f"rhs_chained_{path}{kind}_s")
+            if cost and ev:
+                fig[f"swing_{path}_latency_bound{kind}_s"] = cost["median"] * ev
 
 
 def perf_top(cmd, sort="sym", top=10, repeat=1):
@@ -491,7 +496,9 @@ def analyse(micro_docs, rounds, memory, e2e, brute_1mm, tight_py):
     sdoc = micro_docs.get("swing_scaling_bench")
     if sdoc:
         reps = iterations_by_name(sdoc)
-        for key, name in (("rhs_coefficients_s", "BM_RhsCoefficients"), ("rhs_bodies_s", "BM_RhsBodies")):
+        for key, name in (("rhs_coefficients_s", "BM_RhsCoefficients"), ("rhs_bodies_s", "BM_RhsBodies"),
+                          ("rhs_chained_coefficients_s", "BM_RhsCoefficientsChained"),
+                          ("rhs_chained_bodies_s", "BM_RhsBodiesChained")):
             if name in reps:
                 fig[key] = stats([t for t, _ in reps[name]])
                 # CPU too: on a loaded machine the wall time also counts the waits.
@@ -800,6 +807,18 @@ def report_md(info, res, rounds_n, reps, plot_files):
                 f"scipy DOP853: {f.get('scipy_rhs_evaluations')} evaluations per swing", ratios,
                 "swing ≤ 1.3× bound" if path == "coefficients" else "reported",
                 ratio <= 1.3 if path == "coefficients" else None)
+        cost, bound = f.get(f"rhs_chained_{path}_s"), f.get(f"swing_{path}_latency_bound_s")
+        cost_cpu = f.get(f"rhs_chained_{path}_cpu_s")
+        bound_cpu = f.get(f"swing_{path}_latency_bound_cpu_s")
+        if cost and ev and bound and t:
+            ours = f"wall {fmt_t(cost)} × {ev:.0f} = {fmt_t(bound)}"
+            ratios = f"swing ÷ bound: wall {t['median'] / bound:.2g}"
+            if cost_cpu and bound_cpu:
+                ours += f"; CPU {fmt_t(cost_cpu)} × {ev:.0f} = {fmt_t(bound_cpu)}"
+                ratios += f", CPU {f[f'swing_{path}_cpu_s']['median'] / bound_cpu:.2g}"
+            row(f"The same bound at the RHS's latency, {text}: each evaluation's state waits for the "
+                "last one's accelerations, as DOP853's stages do (BM_Rhs*Chained)", ours, "", ratios,
+                "reported", None)
     for th in (1, 2):
         k = f"verified_swings_per_s_threads{th}"
         if k in f:
