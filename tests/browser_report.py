@@ -3,7 +3,8 @@
 (tests/chromium_pipe.py), waits until the page says every plot has drawn
 (data-rendered on <html>, set when every vegaEmbed promise resolved) and
 checks what a reader would see: every plot drew marks (items of its Vega
-scene graph, and SVG paths or inked canvas pixels in its div), no script
+scene graph, and SVG paths or inked canvas pixels in its div), every cone
+of the drawings laid out with the size of its trapezoid, no script
 error (the page's own record and Chromium's console and exceptions), the
 tables page and sort, a screenshot that is not one colour (taken before
 the tables are touched). One browser serves every DIR given.
@@ -70,6 +71,20 @@ TABLE_STATE = r"""
 })()
 """
 
+# Per leg drawing, each cone's drawn box (px) against the widths its
+# trapezoid's points give: the browser lays the cone out where the HTML says.
+DRAWING_STATE = r"""
+(function () {
+  return Array.prototype.map.call(document.querySelectorAll('svg.leg polygon.cone'), function (p) {
+    var box = p.getBBox(), xs = Array.prototype.map.call(p.points, function (q) { return q.x; }),
+        ys = Array.prototype.map.call(p.points, function (q) { return q.y; });
+    return {width: box.width, height: box.height, points_width: Math.max.apply(null, xs) - Math.min.apply(null, xs),
+            points_height: Math.max.apply(null, ys) - Math.min.apply(null, ys),
+            shown: p.getBoundingClientRect().width > 0};
+  });
+})()
+"""
+
 RENDERED = ("(function () { var h = document.documentElement;"
             " return h.getAttribute('data-rendered') || (h.getAttribute('data-errors') !== '0' && 'errors'); })()")
 
@@ -104,6 +119,10 @@ def check(browser, directory, show_time):
         elif s["marks"] == 0 or (s["paths"] == 0 and s["ink"] == 0):
             problems.append(f"figure {f['name']}: {s['marks']} marks, {s['paths']} SVG paths, "
                             f"{s['ink']} canvas pixels drawn")
+    for i, c in enumerate(browser.evaluate(session, DRAWING_STATE) or []):
+        if not (c["shown"] and c["width"] > 0 and c["height"] > 0 and abs(c["width"] - c["points_width"]) < 0.5
+                and abs(c["height"] - c["points_height"]) < 0.5):
+            problems.append(f"cone {i} drawn as {c}")
     img = matplotlib.image.imread(io.BytesIO(browser.screenshot(session)), format="png")
     colours = {tuple(p) for p in img[::7, ::7].reshape(-1, img.shape[-1])[:, :3].tolist()}
     if len(colours) < 16:

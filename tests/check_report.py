@@ -29,6 +29,8 @@ class Page(html.parser.HTMLParser):
         self.rows = {}  # table id -> [[(attrs, text)...]...]
         self.row_attrs = {}  # table id -> [<tr>'s attrs...]
         self._table = None
+        self.legs = []  # per leg drawing: {"attrs": <svg>'s attrs, "parts": [(tag, attrs, text)...]}
+        self._leg = None
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -40,6 +42,9 @@ class Page(html.parser.HTMLParser):
                 self.problems.append(f"id {a['id']} twice")
             self.by_id[a["id"]] = tag
             self.attrs_of[a["id"]] = a
+        if tag == "svg" and "leg" in a.get("class", "").split():
+            self._leg = {"attrs": a, "parts": []}
+            self.legs.append(self._leg)
         if tag == "table":
             self._table = a.get("id")
             self.rows[self._table] = []
@@ -71,6 +76,11 @@ class Page(html.parser.HTMLParser):
             self.rows[self._table][-1].append((a, joined))
         if name == "table":
             self._table = None
+        if self._leg is not None:
+            if name == "svg":
+                self._leg = None
+            elif name in ("line", "rect", "polygon", "circle"):
+                self._leg["parts"].append((name, a, joined))
         if self.stack:  # an element's text is its parent's too
             self.stack[-1][2].append(joined)
 
@@ -102,6 +112,94 @@ def curve_points(n):
 
 def near(a, b):
     return abs(a - b) <= 1e-9 * max(1.0, abs(a), abs(b))
+
+
+def cone_segment(cone):
+    """Mass and centre of mass [m from the link's joint] of a uniform
+    truncated cone, from its shape: the integrals of pi r(s)^2 and s pi r(s)^2
+    over its length (r linear in s), independently of limbmatch's code."""
+    length, a, b, rho = cone["length"], cone["radius_proximal"], cone["radius_distal"], cone["density"]
+    k = a * a + a * b + b * b
+    mass = rho * math.pi * length * k / 3
+    com = cone.get("start", 0.0) + length * (a * a + 2 * a * b + 3 * b * b) / (4 * k)
+    return mass, com
+
+
+def job_cones(job_file):
+    """The cones a job file gives, per limb ("reference", "fixed thigh", ...)
+    and link: the input that results.json's "cone" entries must carry."""
+    try:
+        job = json.load(open(job_file))
+    except (OSError, ValueError):
+        return None
+    out = {}
+    for link in ("thigh", "shank"):
+        out[("reference", link)] = job.get("reference", {}).get(link, {}).get("cones", [])
+        out[("design", link)] = job.get("design", {}).get(link, {}).get("fixed", {}).get("cones", [])
+    return out
+
+
+def check_drawings(page, results, limbs, d, problems):
+    """Every segment that came from a cone is drawn as a trapezoid to scale:
+    its ends where the cone starts and ends on its link, its half-widths the
+    radii, its title its mass and radii; every other segment as a bar. The
+    cone's shape in results.json gives the segment's mass and centre of mass,
+    and the job's cones are all there."""
+    def expect(ok, what):
+        if not ok:
+            problems.append(what)
+    limbs = [results["reference_limb"]] + limbs
+    expect(len(page.legs) == len(limbs), f"{len(page.legs)} leg drawings, {len(limbs)} limbs")
+    for n, (leg, limb) in enumerate(zip(page.legs, limbs)):
+        scale = float(leg["attrs"].get("data-px-per-m", "nan"))
+        links = [a for tag, a, _ in leg["parts"] if tag == "line" and a.get("class") == "link"]
+        cones = [(a, t) for tag, a, t in leg["parts"] if tag == "polygon" and a.get("class") == "cone"]
+        bars = [a for tag, a, _ in leg["parts"] if tag == "rect" and a.get("class") == "segment"]
+        want = [(k, s) for k in ("thigh", "shank") for s in limb[k].get("segments", [])]
+        expect(len(cones) == sum(1 for _, s in want if "cone" in s), f"drawing {n}: {len(cones)} cones drawn")
+        expect(len(bars) == sum(1 for _, s in want if "cone" not in s), f"drawing {n}: {len(bars)} bars drawn")
+        expect(len(links) == 2, f"drawing {n}: {len(links)} links")
+        drawn = iter(cones)
+        for k, s in want:
+            if "cone" not in s:
+                continue
+            c = s["cone"]
+            mass, com = cone_segment(c)
+            expect(near(mass, s["mass"]) and near(com, s["com"]),
+                   f"drawing {n} {k}: the cone {c} has mass {mass} at {com}, its segment {s['mass']} at {s['com']}")
+            a, title = next(drawn, ({}, ""))
+            if len(links) != 2 or not a:
+                continue
+            top = float(links[0 if k == "thigh" else 1]["y1"])
+            pts = [tuple(map(float, p.split(","))) for p in a.get("points", "").split()]
+            if len(pts) != 4:
+                problems.append(f"drawing {n} {k}: cone with points {a.get('points')}")
+                continue
+            ends = (top + c.get("start", 0.0) * scale, top + (c.get("start", 0.0) + c["length"]) * scale)
+            half = (c["radius_proximal"] * scale, c["radius_distal"] * scale)
+            centre = (pts[0][0] + pts[1][0]) / 2
+            got_ends = (pts[0][1], pts[1][1], pts[2][1], pts[3][1])
+            got_half = ((pts[1][0] - pts[0][0]) / 2, (pts[2][0] - pts[3][0]) / 2)
+            close = lambda x, y: abs(x - y) <= 1e-3 * max(1.0, abs(y))  # noqa: E731 - the SVG's 6 digits
+            expect(all(close(g, w) for g, w in zip(got_ends, (ends[0], ends[0], ends[1], ends[1]))) and
+                   all(close(g, w) for g, w in zip(got_half, half)) and
+                   close((pts[2][0] + pts[3][0]) / 2, centre),
+                   f"drawing {n} {k}: cone drawn at {pts}, results.json's {c} gives ends {ends}, half-widths {half}")
+            for figure in (g4(s["mass"]) + " kg", g4(c["radius_proximal"]) + " m", g4(c["radius_distal"]) + " m"):
+                expect(figure in title, f"drawing {n} {k}: cone title {title!r} lacks {figure!r}")
+    # The job's cones, each in results.json with its shape: the reference's
+    # in reference_limb, the fixed parts' in every design's limb.
+    given = job_cones(results.get("source", "")) if results.get("source") else None
+    if given is None:
+        return
+    shape = lambda c: tuple(c.get(key, 0.0) for key in ("start", "length", "radius_proximal", "radius_distal", "density"))  # noqa: E731
+    for (where, k), cones in given.items():
+        if not cones or (where == "reference" and "anthropometry" in results["job"]["reference"]):
+            continue
+        for limb in ([results["reference_limb"]] if where == "reference" else [x["limb"] for x in results["designs"]]):
+            carried = [shape(s["cone"]) for s in limb[k].get("segments", []) if "cone" in s]
+            expect(carried == [shape(c) for c in cones], f"{where} {k}: cones {carried} in results.json, "
+                                                         f"{[shape(c) for c in cones]} in the job")
 
 
 def main(directory):
@@ -156,6 +254,8 @@ def main(directory):
     masses = sum(len(designs[b["label"]]["limb"][k].get("masses", [])) for b in found for k in ("thigh", "shank"))
     masses += sum(len(results["reference_limb"][k].get("masses", [])) for k in ("thigh", "shank"))
     expect(page.classes.get("mass", 0) == masses, f"{page.classes.get('mass', 0)} point masses drawn, {masses} in all")
+
+    check_drawings(page, results, [designs[b["label"]]["limb"] for b in found], d, problems)
 
     # Plots: a div per figure, the figures the run calls for.
     names = [f["name"] for f in data["figures"]]

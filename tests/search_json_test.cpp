@@ -2,7 +2,10 @@
 // path), the design and summary writers, and `limbmatch search`.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "limbmatch/io/design_json.hpp"
+#include "limbmatch/io/job.hpp"
 #include "limbmatch/io/search_json.hpp"
 #include "test_support.hpp"
 
@@ -212,6 +215,45 @@ TEST(SearchJson, OptionsOutsideTheirTypesRange) {
   EXPECT_TRUE(has_problem(doc, "search.threads", "whole number")) << dump_problems(doc);
   doc["search"]["threads"] = 5000000000LL;
   EXPECT_TRUE(has_problem(doc, "search.threads", "got 5000000000")) << dump_problems(doc);
+}
+
+// A part given as a cone keeps its shape from the job to every limb
+// limbmatch writes (the resolved reference and fixed parts, each design's
+// limb), which reads back as it was written; the report draws it from there.
+TEST(SearchJson, ConesKeepTheirShapeInEveryLimbWritten) {
+  const Json doc = Json::parse(test::read_file(test::source_path("problems/dantchev_cone_socket.json")));
+  const Job job = parse_job(doc, "cones");
+  const Json resolved = resolved_job_json(job);
+  const Json design = design_limb_json(job.search.space, DesignVector(job.search.space.variable_count(), 0.1));
+  auto expect_carried = [](const Json& segment, const Json& cone, const std::string& where) {
+    ASSERT_TRUE(segment.contains("cone")) << where << ": " << segment.dump();
+    for (const char* key : {"start", "length", "radius_proximal", "radius_distal", "density"})
+      EXPECT_EQ(segment["cone"][key], cone.value(key, 0.0)) << where << " " << key;
+    // The segment is the cone's: its mass is the frustum's volume times its density.
+    const double a = cone["radius_proximal"], b = cone["radius_distal"];
+    const double volume = M_PI * cone["length"].get<double>() * (a * a + a * b + b * b) / 3;
+    EXPECT_NEAR(segment["mass"].get<double>(), cone["density"].get<double>() * volume, 1e-12) << where;
+  };
+  for (const char* link : {"thigh", "shank"})
+    expect_carried(resolved["reference"][link]["segments"][0], doc["reference"][link]["cones"][0],
+                   std::string("reference ") + link);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Json& cone = doc["design"]["thigh"]["fixed"]["cones"][i];
+    expect_carried(resolved["design"]["thigh"]["fixed"]["segments"][i], cone, "fixed " + std::to_string(i));
+    expect_carried(design["thigh"]["segments"][i], cone, "design " + std::to_string(i));
+  }
+  EXPECT_EQ(design["thigh"]["segments"][0]["role"], "residual_limb");
+  EXPECT_FALSE(design["shank"].contains("segments"));
+  // Read back, the same job.
+  EXPECT_EQ(resolved_job_json(parse_job(resolved, "resolved")), resolved);
+  // A written cone is checked as a cone is: its shape, and on its link.
+  Json bad = resolved;
+  bad["reference"]["thigh"]["segments"][0]["cone"]["radius_distal"] = -0.01;
+  EXPECT_TRUE(has_problem(bad, "reference.thigh.segments[0].cone.radius_distal", "")) << dump_problems(bad);
+  bad = resolved;
+  bad["design"]["thigh"]["fixed"]["segments"][1]["cone"]["start"] = 0.4;
+  EXPECT_TRUE(has_problem(bad, "design.thigh.fixed.segments[1].cone.start", "must lie on the link"))
+      << dump_problems(bad);
 }
 
 TEST(SearchJson, DesignWriterReevaluatesTheDesign) {

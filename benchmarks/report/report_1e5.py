@@ -15,7 +15,14 @@ renderer's main-thread CPU time (DevTools Performance.getMetrics:
 TaskDuration, of it script, layout, style) says what the page costs when
 the machine is shared and the wall time says how long a reader waits.
 
+Beside it, under the same load and interleaved with it run by run, the
+report of a small shipped job (`problems/sys_h_kinematic.json` as shipped:
+what every report costs whatever its size), and any other page given with
+--page (e.g. a copy of an earlier build's reports, to compare before and
+after in one set of runs).
+
 Usage: benchmarks/report/report_1e5.py BUILD/limbmatch [RUNS] [--dir DIR] [--profile]
+       [--page FILE.html]...
 (--dir keeps the run's results directory there and reuses it when it holds
 results.json; the page is rebuilt by `limbmatch report` either way)."""
 import collections
@@ -38,6 +45,11 @@ keep = None
 if "--dir" in args:
     keep = pathlib.Path(args[args.index("--dir") + 1])
     del args[args.index("--dir"):args.index("--dir") + 2]
+extra = []
+while "--page" in args:
+    at = args.index("--page")
+    extra.append(pathlib.Path(args[at + 1]).resolve())
+    del args[at:at + 2]
 args = [a for a in args if a != "--profile"]
 limbmatch = args[0] if args else str(root / "build" / "limbmatch")
 runs = int(args[1]) if len(args) > 1 else 5
@@ -101,32 +113,48 @@ def main():
             run_seconds = round(time.monotonic() - start, 2)
         results = json.load(open(out / "results.json"))
         rebuild = []
-        for _ in range(max(1, runs // 2)):
+        for _ in range(max(1, runs // 5)):
             start = time.monotonic()
             subprocess.run([limbmatch, "report", str(out)], check=True, capture_output=True)
             rebuild.append(time.monotonic() - start)
         page = (out / "report.html").resolve()
+        small = pathlib.Path(tmp) / "small"
+        subprocess.run([limbmatch, "run", str(root / "problems" / "sys_h_kinematic.json"), "--out", str(small),
+                        "--quiet"], check=True)
+        pages = {"1e5": page, "small": (small / "report.html").resolve()}
+        pages.update({str(p): p for p in extra})
         load_before = os.getloadavg()
-        loads = [load_once(binary, page) for _ in range(runs)]
+        # Interleaved: each run loads every page once, so they share the load.
+        loads = {name: [] for name in pages}
+        for _ in range(runs):
+            for name, p in pages.items():
+                loads[name].append(load_once(binary, p))
         load_after = os.getloadavg()
-        bad = [x for x in loads if x["errors"] != "0" or x["rendered"] in (None, "failed")]
-        if bad:
-            sys.exit(f"the page did not draw: {bad[0]}")
-        render = [x["render_ms"] for x in loads]
-        median_run = sorted(loads, key=lambda x: x["render_ms"])[len(loads) // 2]
+        for name, xs in loads.items():
+            bad = [x for x in xs if x["errors"] != "0" or x["rendered"] in (None, "failed")]
+            if bad:
+                sys.exit(f"{name}: the page did not draw: {bad[0]}")
+
+        def summary(p, xs):
+            render = [x["render_ms"] for x in xs]
+            median_run = sorted(xs, key=lambda x: x["render_ms"])[len(xs) // 2]
+            return {
+                "report_bytes": p.stat().st_size,
+                "chromium_render_ms_median": round(statistics.median(render), 1),
+                "chromium_render_ms": [round(r) for r in render],
+                "chromium_wall_s_median": round(statistics.median(x["wall_s"] for x in xs), 2),
+                "page_timing_of_median_run": median_run["timing"],
+                "cpu_s_median": {k: round(statistics.median(x["cpu_s"].get(k, 0.0) for x in xs), 2)
+                                 for k in xs[0]["cpu_s"]},
+                "renderer_cpu_s": [x["cpu_s"].get("renderer", 0.0) for x in xs],
+            }
         report = {
             "solutions": results["search"]["solutions"],
             "sample": len(results["search"]["sample"]),
             "results_json_bytes": (out / "results.json").stat().st_size,
-            "report_bytes": page.stat().st_size,
             "run_seconds": run_seconds,
             "limbmatch_report_seconds_median": round(statistics.median(rebuild), 2),
-            "chromium_render_ms_median": round(statistics.median(render), 1),
-            "chromium_render_ms": [round(r) for r in render],
-            "chromium_wall_s_median": round(statistics.median(x["wall_s"] for x in loads), 2),
-            "page_timing_of_median_run": median_run["timing"],
-            "cpu_s_median": {k: round(statistics.median(x["cpu_s"].get(k, 0.0) for x in loads), 2)
-                             for k in loads[0]["cpu_s"]},
+            "pages": {name: summary(pages[name], xs) for name, xs in loads.items()},
             "load_average_before": [round(v, 2) for v in load_before],
             "load_average_after": [round(v, 2) for v in load_after],
         }

@@ -527,9 +527,24 @@ struct Drawing {
 
 constexpr double kPixelsPerMetre = 300.0;
 
+// A segment's cone (results.json's "cone" beside a segment made from one),
+// or nullptr.
+const Json* cone_of(const Json& segment) {
+  const auto it = segment.find("cone");
+  return it != segment.end() && it->is_object() ? &*it : nullptr;
+}
+
 std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
-  const double width = 250.0, top = 24.0, height = top + leg_length * kPixelsPerMetre + 52.0;
-  const double cx = 125.0;
+  // Cones are drawn with their real radii: the labels keep clear of the widest.
+  double widest = 0.0;
+  for (const char* link : {"thigh", "shank"})
+    if (d.limb->at(link).contains("segments"))
+      for (const Json& seg : d.limb->at(link).at("segments"))
+        if (const Json* c = cone_of(seg))
+          widest = std::max({widest, number(*c, "radius_proximal"), number(*c, "radius_distal")});
+  const double clear = widest * kPixelsPerMetre;
+  const double width = 250.0 + 2.0 * clear, top = 24.0, height = top + leg_length * kPixelsPerMetre + 52.0;
+  const double cx = width / 2;
   // Labels, moved apart after the parts are drawn: masses on the left,
   // segments on the right.
   struct Label {
@@ -541,8 +556,9 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
   // Disc area proportional to mass, the heaviest part 14 px in radius.
   auto radius = [&](double m) { return max_mass > 0.0 ? 14.0 * std::sqrt(std::max(m, 0.0) / max_mass) : 0.0; };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"leg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" role=\"img\"><title>" << escape(d.title + ", " + d.subtitle) << "</title>";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"leg\" data-px-per-m=\"" << kPixelsPerMetre << "\" width=\""
+    << width << "\" height=\"" << height << "\" viewBox=\"0 0 " << width << ' ' << height
+    << "\" role=\"img\"><title>" << escape(d.title + ", " + d.subtitle) << "</title>";
   double y0 = top;
   const char* links[] = {"thigh", "shank"};
   for (int li = 0; li < 2; ++li) {
@@ -556,6 +572,24 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
     if (link.contains("segments"))
       for (const Json& seg : link.at("segments")) {
         const double mass = number(seg, "mass"), com = number(seg, "com");
+        const bool residual = seg.value("role", std::string()) == "residual_limb";
+        if (const Json* c = cone_of(seg)) {
+          // A trapezoid to scale: the cone's length along the link, its radii across.
+          const double a = y0 + number(*c, "start") * kPixelsPerMetre;
+          const double b = a + number(*c, "length") * kPixelsPerMetre;
+          const double rp = number(*c, "radius_proximal") * kPixelsPerMetre;
+          const double rd = number(*c, "radius_distal") * kPixelsPerMetre;
+          o << "<polygon class=\"cone\" points=\"" << cx - rp << ',' << a << ' ' << cx + rp << ',' << a << ' '
+            << cx + rd << ',' << b << ' ' << cx - rd << ',' << b << "\" fill=\""
+            << (residual ? "url(#hatch)" : "#d0d0d0") << "\" stroke=\"#000\" opacity=\"0.85\"><title>cone "
+            << num(mass) << " kg, radius " << num(number(*c, "radius_proximal")) << " m to "
+            << num(number(*c, "radius_distal")) << " m over " << num(number(*c, "length")) << " m from "
+            << num(number(*c, "start")) << " m, centre of mass at " << num(com) << " m</title></polygon>";
+          labels.push_back({true, y0 + com * kPixelsPerMetre + 4, num(mass) + " kg" + (residual ? " (residual)" : "")});
+          m += mass;
+          s += mass * com;
+          continue;
+        }
         const double inertia = seg.contains("inertia_com")
                                    ? number(seg, "inertia_com")
                                    : number(seg, "inertia_proximal") - mass * com * com;
@@ -563,7 +597,6 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
         const double rod = mass > 0.0 ? std::sqrt(std::max(12.0 * inertia / mass, 0.0)) : 0.0;
         const double a = std::max(0.0, com - rod / 2), b = std::min(length, com + rod / 2);
         const double w = std::max(2.0 * radius(mass) * 0.6, 3.0);
-        const bool residual = seg.value("role", std::string()) == "residual_limb";
         o << "<rect class=\"segment\" x=\"" << cx - w / 2 << "\" y=\"" << y0 + a * kPixelsPerMetre << "\" width=\""
           << w << "\" height=\"" << std::max((b - a) * kPixelsPerMetre, 2.0) << "\" fill=\""
           << (residual ? "url(#hatch)" : "#b0b0b0") << "\" stroke=\"#000\" opacity=\"0.85\"><title>segment "
@@ -604,7 +637,7 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
   for (const Label& l : labels) {
     const double y = std::max(l.y, next[l.right]);
     next[l.right] = y + 11.0;
-    o << "<text x=\"" << (l.right ? cx + 12 : cx - 16) << "\" y=\"" << y << "\" font-size=\"10\" text-anchor=\""
+    o << "<text x=\"" << (l.right ? cx + std::max(12.0, clear + 4) : cx - std::max(16.0, clear + 4)) << "\" y=\"" << y << "\" font-size=\"10\" text-anchor=\""
       << (l.right ? "start" : "end") << "\">" << escape(l.text) << "</text>";
   }
   o << "<text x=\"" << cx << "\" y=\"" << height - 22 << "\" font-size=\"11\" font-weight=\"bold\" "
@@ -654,7 +687,8 @@ std::string drawings_html(const Json& results) {
   out += "</div><p class=\"note\">To scale (" + num(kPixelsPerMetre / 100.0) +
          " px per cm), hip at the top. Disc and bar areas are proportional to mass: black discs are the "
          "design's free masses, white discs fixed parts, grey bars rigid segments (the length of a uniform rod "
-         "with the segment's inertia), hatched the residual limb; the crossed red circles mark each link's "
+         "with the segment's inertia); light grey trapezoids are parts given as truncated cones, drawn where "
+         "they sit with their real radii; hatched the residual limb; the crossed red circles mark each link's "
          "centre of mass.</p>";
   return out;
 }

@@ -244,7 +244,7 @@ Json results_head(const Job& job, const RunReport& report) {
   Json coeffs = Json::object();
   for (std::size_t i = 0; i < kCoefficientCount; ++i) coeffs[std::string(kCoefficientNames[i])] = target[i];
   j["reference_coefficients"] = coeffs;
-  j["reference_limb"] = limb_to_json(s.reference);  // an anthropometric preset resolved
+  j["reference_limb"] = limb_to_json(s.reference, s.reference_cones);  // an anthropometric preset resolved
   j["reference_swings"] = reference_swings_json(report);
   j["best"] = headlines_json(job, report);
   if (report.no_solution) j["no_solution"] = no_solution_json(*report.no_solution);

@@ -23,8 +23,10 @@ Json saving_json(double healthy_mass, double total_mass) {
 
 Json design_limb_json(const DesignSpace& space, const DesignVector& x) {
   const Limb limb = realize(space, x);
-  return {{"thigh", link_to_json(limb.thigh, space.thigh.mass_roles, space.thigh.segment_roles)},
-          {"shank", link_to_json(limb.shank, space.shank.mass_roles, space.shank.segment_roles)}};
+  return {{"thigh", link_to_json(limb.thigh, space.thigh.mass_roles, space.thigh.segment_roles,
+                                 space.thigh.segment_cones)},
+          {"shank", link_to_json(limb.shank, space.shank.mass_roles, space.shank.segment_roles,
+                                 space.shank.segment_cones)}};
 }
 
 Json design_json(const DesignSpace& space, const Coefficients& target, const MatchSpec& match,

@@ -47,7 +47,7 @@ OutputOptions parse_output(const Json* j, const std::string& path, Diagnostics& 
 }
 
 Json link_parts_json(const DesignLink& link) {
-  Json j = link_to_json(link.fixed, link.mass_roles, link.segment_roles);
+  Json j = link_to_json(link.fixed, link.mass_roles, link.segment_roles, link.segment_cones);
   j.erase("length");
   return j;
 }
@@ -95,7 +95,7 @@ Json resolved_job_json(const Job& job) {
   Json j;
   j["limbmatch"] = kJobFormatVersion;
   if (!s.description.empty()) j["description"] = s.description;
-  j["reference"] = limb_to_json(s.reference);
+  j["reference"] = limb_to_json(s.reference, s.reference_cones);
   j["design"] = design_space_json(s.space);
   if (s.nearest) {
     const NearestSpec& n = *s.nearest;

@@ -30,12 +30,41 @@ PointMass read_point_mass(const Json& j, const std::string& path, Diagnostics& d
   return p;
 }
 
+// Where a cone sits on a link of `length` (unknown when 0): on it.
+void require_on_link(ObjectReader& r, double start, double cone_length, double length) {
+  if (length > 0.0)
+    r.require("start", start >= 0.0 && start + cone_length <= length * (1.0 + 1e-12),
+              "the cone [start, start + length] = [" + format_number(start) + ", " +
+                  format_number(start + cone_length) + "] m must lie on the link [0, " +
+                  format_number(length) + "] m");
+}
+
+// A segment's `"cone"`: the shape limbmatch wrote beside a segment it made
+// from a cone. A description for drawings (the segment's own fields are what
+// the dynamics uses), checked as a cone's shape is.
+ConeShape read_cone_description(const Json& j, const std::string& path, double length, Diagnostics& diag) {
+  ObjectReader r(j, path, diag);
+  ConeShape c;
+  c.start = r.number("start", 0.0);
+  c.length = r.number("length");
+  c.radius_proximal = r.number("radius_proximal");
+  c.radius_distal = r.number("radius_distal");
+  c.density = r.number("density");
+  r.finish();
+  diag.add_all(path, validate(TruncatedCone{c.length, c.radius_proximal, c.radius_distal, c.density}));
+  require_on_link(r, c.start, c.length, length);
+  return c;
+}
+
 // A segment; one given by its inertia about the proximal joint is converted,
 // and that JSON-only form checked here (validate() sees only inertia_com).
-Segment read_segment(const Json& j, const std::string& path, Diagnostics& diag,
-                     std::vector<PartRole>* roles) {
+Segment read_segment(const Json& j, const std::string& path, double length, Diagnostics& diag,
+                     std::vector<PartRole>* roles, SegmentCones* cones) {
   ObjectReader r(j, path, diag);
   put_role(roles, read_role(r));
+  std::optional<ConeShape> cone;
+  if (const Json* c = r.member("cone", false)) cone = read_cone_description(*c, r.path("cone"), length, diag);
+  if (cones) cones->push_back(cone);
   const double mass = r.number("mass");
   const double com = r.number("com");
   const auto inertia_com = r.optional_number("inertia_com");
@@ -59,7 +88,7 @@ Segment read_segment(const Json& j, const std::string& path, Diagnostics& diag,
 // A cone is a JSON-only form of a segment: its own fields and where it
 // starts are checked here, the segment it becomes by validate().
 Segment read_cone(const Json& j, const std::string& path, double length, Diagnostics& diag,
-                  std::vector<PartRole>* roles) {
+                  std::vector<PartRole>* roles, SegmentCones* cones) {
   ObjectReader r(j, path, diag);
   put_role(roles, read_role(r));
   TruncatedCone cone;
@@ -71,11 +100,8 @@ Segment read_cone(const Json& j, const std::string& path, double length, Diagnos
   const std::string model = r.choice("inertia", {"slender", "solid"}, "slender");
   r.finish();
   diag.add_all(path, validate(cone));
-  if (length > 0.0)
-    r.require("start", start >= 0.0 && start + cone.length <= length * (1.0 + 1e-12),
-              "the cone [start, start + length] = [" + format_number(start) + ", " +
-                  format_number(start + cone.length) + "] m must lie on the link [0, " +
-                  format_number(length) + "] m");
+  require_on_link(r, start, cone.length, length);
+  if (cones) cones->push_back(ConeShape{start, cone.length, cone.radius_proximal, cone.radius_distal, cone.density});
   Segment s = truncated_cone(cone, model == "solid" ? ConeInertia::solid : ConeInertia::slender);
   s.com += start;
   return s;
@@ -84,7 +110,8 @@ Segment read_cone(const Json& j, const std::string& path, double length, Diagnos
 }  // namespace
 
 Link read_link(const Json& j, const std::string& path, Diagnostics& diag,
-               std::vector<PartRole>* mass_roles, std::vector<PartRole>* segment_roles) {
+               std::vector<PartRole>* mass_roles, std::vector<PartRole>* segment_roles,
+               SegmentCones* segment_cones) {
   ObjectReader r(j, path, diag);
   Link link;
   link.length = r.number("length");
@@ -93,14 +120,15 @@ Link read_link(const Json& j, const std::string& path, Diagnostics& diag,
       link.masses.push_back(read_point_mass((*masses)[i], index_path(r.path("masses"), i), diag, mass_roles));
   if (const Json* segments = r.array("segments", false))
     for (std::size_t i = 0; i < segments->size(); ++i)
-      link.segments.push_back(read_segment((*segments)[i], index_path(r.path("segments"), i), diag, segment_roles));
+      link.segments.push_back(read_segment((*segments)[i], index_path(r.path("segments"), i), link.length, diag,
+                                          segment_roles, segment_cones));
   if (const Json* cones = r.array("cones", false))
     for (std::size_t i = 0; i < cones->size(); ++i) {
       // The cone's segment follows the JSON segments; its problems are the cone's.
       diag.alias(index_path(r.path("segments"), link.segments.size()),
                  index_path(r.path("cones"), i), true);
       link.segments.push_back(
-          read_cone((*cones)[i], index_path(r.path("cones"), i), link.length, diag, segment_roles));
+          read_cone((*cones)[i], index_path(r.path("cones"), i), link.length, diag, segment_roles, segment_cones));
     }
   r.finish();
   return link;
@@ -112,14 +140,14 @@ Link parse_link(const Json& j, const std::string& path, Diagnostics& diag) {
   return link;
 }
 
-Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag) {
+Limb parse_limb(const Json& j, const std::string& path, Diagnostics& diag, LimbCones* cones) {
   ObjectReader r(j, path, diag);
   Limb limb;
   r.string("description", "");
   if (const Json* thigh = r.member("thigh", true))
-    limb.thigh = read_link(*thigh, r.path("thigh"), diag);
+    limb.thigh = read_link(*thigh, r.path("thigh"), diag, nullptr, nullptr, cones ? &cones->thigh : nullptr);
   if (const Json* shank = r.member("shank", true))
-    limb.shank = read_link(*shank, r.path("shank"), diag);
+    limb.shank = read_link(*shank, r.path("shank"), diag, nullptr, nullptr, cones ? &cones->shank : nullptr);
   r.finish();
   diag.add_all(path, validate(limb));
   return limb;
@@ -220,7 +248,7 @@ Limb parse_anthropometry(const Json& j, const std::string& path, Diagnostics& di
 }  // namespace
 
 Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag,
-                     std::optional<Amputation>* amputation) {
+                     std::optional<Amputation>* amputation, LimbCones* cones) {
   if (j.is_object() && j.contains("anthropometry")) {
     ObjectReader r(j, path, diag);
     r.string("description", "");
@@ -230,7 +258,7 @@ Limb parse_reference(const Json& j, const std::string& path, Diagnostics& diag,
     r.finish();
     return limb;
   }
-  return parse_limb(j, path, diag);
+  return parse_limb(j, path, diag, cones);
 }
 
 Limb parse_limb_document(const Json& doc, const std::string& source) {
@@ -248,22 +276,33 @@ Limb load_limb_file(const std::string& filename) {
   return parse_limb_document(load_json_file(filename), filename);
 }
 
-Json link_to_json(const Link& link) {
+Json link_to_json(const Link& link, const SegmentCones& cones) {
   Json j;
   j["length"] = link.length;
   j["masses"] = Json::array();
   for (const auto& p : link.masses) j["masses"].push_back({{"mass", p.mass}, {"position", p.position}});
   if (!link.segments.empty()) {
     j["segments"] = Json::array();
-    for (const auto& s : link.segments)
-      j["segments"].push_back({{"mass", s.mass}, {"com", s.com}, {"inertia_com", s.inertia_com}});
+    for (std::size_t i = 0; i < link.segments.size(); ++i) {
+      const Segment& s = link.segments[i];
+      Json seg = {{"mass", s.mass}, {"com", s.com}, {"inertia_com", s.inertia_com}};
+      if (i < cones.size() && cones[i]) {
+        const ConeShape& c = *cones[i];
+        seg["cone"] = {{"start", c.start},
+                       {"length", c.length},
+                       {"radius_proximal", c.radius_proximal},
+                       {"radius_distal", c.radius_distal},
+                       {"density", c.density}};
+      }
+      j["segments"].push_back(std::move(seg));
+    }
   }
   return j;
 }
 
 Json link_to_json(const Link& link, const std::vector<PartRole>& mass_roles,
-                  const std::vector<PartRole>& segment_roles) {
-  Json j = link_to_json(link);
+                  const std::vector<PartRole>& segment_roles, const SegmentCones& cones) {
+  Json j = link_to_json(link, cones);
   for (std::size_t i = 0; i < mass_roles.size() && i < link.masses.size(); ++i)
     if (mass_roles[i] == PartRole::residual_limb) j["masses"][i]["role"] = "residual_limb";
   for (std::size_t i = 0; i < segment_roles.size() && i < link.segments.size(); ++i)
@@ -271,8 +310,8 @@ Json link_to_json(const Link& link, const std::vector<PartRole>& mass_roles,
   return j;
 }
 
-Json limb_to_json(const Limb& limb) {
-  return {{"thigh", link_to_json(limb.thigh)}, {"shank", link_to_json(limb.shank)}};
+Json limb_to_json(const Limb& limb, const LimbCones& cones) {
+  return {{"thigh", link_to_json(limb.thigh, cones.thigh)}, {"shank", link_to_json(limb.shank, cones.shank)}};
 }
 
 }  // namespace limbmatch

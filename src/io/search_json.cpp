@@ -60,7 +60,8 @@ DesignLink read_design_link(const Json& j, const std::string& path, const Link& 
     if (fixed->is_object()) {
       Json copy = *fixed;
       copy["length"] = link.length;
-      link.fixed = read_link(copy, r.path("fixed"), diag, &link.mass_roles, &link.segment_roles);
+      link.fixed = read_link(copy, r.path("fixed"), diag, &link.mass_roles, &link.segment_roles,
+                             &link.segment_cones);
     } else {
       diag.add(r.path("fixed"), "must be an object; got " + type_name(*fixed));
     }
@@ -328,7 +329,7 @@ SearchJob parse_search_job(const Json& doc, Diagnostics& diag) {
   const std::size_t before = diag.problems().size();
   std::optional<Amputation> amputation;
   if (const Json* ref = r.member("reference", true))
-    job.reference = parse_reference(*ref, "reference", diag, &amputation);
+    job.reference = parse_reference(*ref, "reference", diag, &amputation, &job.reference_cones);
   const bool reference_ok = diag.problems().size() == before;
   if (reference_ok) job.target = coefficients(job.reference);
   job.match = read_match(r.member("match", false), "match", diag, job.nearest);

@@ -19,6 +19,7 @@ namespace limbmatch {
 struct SearchJob {
   std::string description;
   Limb reference;
+  LimbCones reference_cones;       // the reference's segments given as cones, for reports
   Coefficients target;             // coefficients(reference)
   DesignSpace space;
   MatchSpec match;                 // `nearest` searches as `similar`

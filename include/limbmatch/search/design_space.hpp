@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "limbmatch/model/coefficients.hpp"
+#include "limbmatch/model/cone_shape.hpp"
 #include "limbmatch/model/limb.hpp"
 
 namespace limbmatch {
@@ -40,6 +41,8 @@ struct DesignLink {
   // shorter lists (empty: the default) leave the rest prosthesis. Free
   // masses are always prosthesis.
   std::vector<PartRole> mass_roles, segment_roles;
+  // The cones fixed.segments were given as, for reports (cone_shape.hpp).
+  SegmentCones segment_cones;
 };
 
 // The mass of a link's fixed parts with the role residual_limb [kg].
