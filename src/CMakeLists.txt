@@ -45,15 +45,14 @@ limbmatch_layer(io
   LAYERS search verify
   PUBLIC nlohmann_json::nlohmann_json)
 
-# The Vega, Vega-Lite and vega-embed scripts that report.html inlines, from
+# The Vega and Vega-Lite scripts that report.html inlines, from
 # report/node_modules (versions pinned by report/package-lock.json; `npm ci`
 # in report/, which scripts/setup.sh runs), compiled into the library so
 # that the program writes self-contained reports wherever it is installed.
 set(LIMBMATCH_REPORT_MODULES ${PROJECT_SOURCE_DIR}/report/node_modules CACHE PATH
-    "node_modules holding vega, vega-lite and vega-embed (npm ci in report/)")
+    "node_modules holding vega and vega-lite (npm ci in report/)")
 set(report_scripts "")
-foreach(entry vega=vega/build/vega.min.js vega_lite=vega-lite/build/vega-lite.min.js
-              vega_embed=vega-embed/build/vega-embed.min.js)
+foreach(entry vega=vega/build/vega.min.js vega_lite=vega-lite/build/vega-lite.min.js)
   string(REPLACE "=" ";" pair ${entry})
   list(GET pair 0 name)
   list(GET pair 1 file)

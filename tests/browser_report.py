@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Loads DIR/report.html in headless Chromium from disk, the network cut off
 (tests/chromium_pipe.py), waits until the page says every plot has drawn
-(data-rendered on <html>, set when every vegaEmbed promise resolved) and
+(data-rendered on <html>, set when every plot's Vega View has run) and
 checks what a reader would see: every plot drew marks (items of its Vega
 scene graph, and SVG paths or inked canvas pixels in its div), every cone
 of the drawings laid out with the size of its trapezoid, no script
@@ -9,8 +9,9 @@ error (the page's own record and Chromium's console and exceptions), the
 tables page and sort, a screenshot that is not one colour (taken before
 the tables are touched). One browser serves every DIR given.
 Exit 0 if so, 1 with the problems on stderr, 77 if there is no chromium.
-`--time` prints the milliseconds from navigation to every plot drawn, as
-the page measured them (performance.now()), and the page's own split."""
+`--time` prints the milliseconds from navigation to the plots in view and
+to every plot drawn, as the page measured them (performance.now()), and the
+page's own split."""
 import io
 import json
 import os
@@ -105,9 +106,13 @@ def check(browser, directory, show_time):
     attr = lambda name: browser.evaluate(session, f"document.documentElement.getAttribute('{name}')")  # noqa: E731
     if show_time:
         timing = json.loads(attr("data-timing") or "{}")
-        print(f"{page}: rendered in {attr('data-render-ms')} ms " + json.dumps(timing))
+        print(f"{page}: the plots in view drawn in {attr('data-render-ms')} ms, every plot in "
+              f"{attr('data-all-ms')} ms " + json.dumps(timing))
     if rendered != str(len(figures)):
         problems.append(f"data-rendered={rendered}, {len(figures)} figures")
+    seen, every = attr("data-render-ms"), attr("data-all-ms")
+    if seen is None or every is None or float(seen) > float(every):
+        problems.append(f"the plots in view drawn at {seen} ms, every plot at {every} ms")
     if attr("data-errors") != "0":
         problems.append(f"script errors: {attr('data-error-text')}")
     problems += [f"chromium: {e}" for e in browser.errors()]

@@ -743,6 +743,34 @@ def verdict(ok):
     return "met" if ok else "**missed**"
 
 
+def report_page_md():
+    """The report page's figures, measured apart by benchmarks/report/report_1e5.py
+    --write (headless Chromium; not part of this harness's run) and kept in
+    benchmarks/report/results.json."""
+    path = REPO / "benchmarks" / "report" / "results.json"
+    if not path.exists():
+        return []
+    doc = json.loads(path.read_text())
+    L = ["\n## Report page (`benchmarks/report/report_1e5.py --write`, headless Chromium)\n",
+         f"Measured {doc.get('date_utc', '?')}, commit {doc.get('commit', '?')}: "
+         f"{doc['solutions']} solutions, a {doc['results_json_bytes'] / 1e6:.0f} MB results.json; "
+         f"each page loaded {doc['runs']} times in a fresh Chromium (1280 × 2400 px), the pages "
+         "interleaved run by run; medians, the runs in brackets. Load average "
+         f"{doc['load_average_before'][0]:.2f} before, {doc['load_average_after'][0]:.2f} after. "
+         "Target: the 1e5 report drawn in under 3 s (reported, not asserted).\n",
+         "| page | size | plots in view drawn [ms] | every plot drawn [ms] | renderer CPU [s] | |",
+         "|---|---|---|---|---|---|"]
+    for name, p in doc["pages"].items():
+        ok = p["chromium_render_ms_median"] < 3000
+        L.append(f"| {name} | {p['report_bytes'] / 1e6:.2f} MB | {p['chromium_render_ms_median']:.0f} "
+                 f"[{', '.join(str(x) for x in p['chromium_render_ms'])}] | "
+                 f"{p.get('chromium_all_drawn_ms_median', float('nan')):.0f} | "
+                 f"{p['cpu_s_median'].get('renderer', float('nan')):.2f} "
+                 f"[{', '.join(f'{x:.2f}' for x in p.get('renderer_cpu_s', []))}] | "
+                 f"{verdict(ok) if name == '1e5' else ''} |")
+    return L
+
+
 def report_md(info, res, rounds_n, reps, plot_files):
     f = res["figures"]
     L = []
@@ -954,6 +982,8 @@ def report_md(info, res, rounds_n, reps, plot_files):
                      f"{fmt_r(ra[key + '_vs_cpp'])} | {target} | "
                      f"{'' if ok is None else verdict(ok)} |")
         L.append("")
+
+    L.extend(report_page_md())
 
     L.append("\n## Answer checks (the comparators do the same work)\n")
     L.append("| check | result | detail |")

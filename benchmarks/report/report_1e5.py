@@ -5,9 +5,11 @@ Sys H's kinematic job on a 0.01 m grid (about 2.2e5 solutions), its
 search.sample raised to 1e5 so that results.json carries 1e5 solutions, no
 refinement.
 
-The time is the page's own: performance.now() when every plot has drawn
-(the page's data-render-ms, from navigation start, so HTML parsing and the
-scripts' evaluation are in it), each run in a fresh Chromium over the
+The time is the page's own: performance.now() when the plots in view
+have drawn (the page's data-render-ms, from navigation start, so HTML
+parsing and the scripts' evaluation are in it; in Chromium's window of
+1280 x 2400 px), and when every plot has (data-all-ms: the rest draw right
+after, in the page's order), each run in a fresh Chromium over the
 DevTools pipe (tests/chromium_pipe.py). Also: where that time goes (the
 page's data-timing), the load average around the runs, and with --profile
 Chromium's CPU profile of one more load, self time by function. The
@@ -22,7 +24,9 @@ what every report costs whatever its size), and any other page given with
 after in one set of runs).
 
 Usage: benchmarks/report/report_1e5.py BUILD/limbmatch [RUNS] [--dir DIR] [--profile]
-       [--page FILE.html]...
+       [--page [NAME=]FILE.html]... [--write]
+(--write keeps the figures in benchmarks/report/results.json, which
+benchmarks/results.md shows: `benchmarks/run --render-only` renders it)
 (--dir keeps the run's results directory there and reuses it when it holds
 results.json; the page is rebuilt by `limbmatch report` either way)."""
 import collections
@@ -48,9 +52,11 @@ if "--dir" in args:
 extra = []
 while "--page" in args:
     at = args.index("--page")
-    extra.append(pathlib.Path(args[at + 1]).resolve())
+    name, _, file = args[at + 1].rpartition("=")  # [NAME=]FILE
+    extra.append((name or file, pathlib.Path(file).resolve()))
     del args[at:at + 2]
-args = [a for a in args if a != "--profile"]
+write = "--write" in args
+args = [a for a in args if a not in ("--profile", "--write")]
 limbmatch = args[0] if args else str(root / "build" / "limbmatch")
 runs = int(args[1]) if len(args) > 1 else 5
 
@@ -71,7 +77,10 @@ def load_once(binary, page, with_profile=False):
         seen = browser.wait_for(session, RENDERED + " && performance.now()", timeout=300, poll=0.01)
         wall = time.monotonic() - start
         h = lambda name: browser.evaluate(session, f"document.documentElement.getAttribute('{name}')")  # noqa: E731
+        # data-render-ms: the plots in view drawn (what a reader waits for);
+        # data-all-ms: every plot (the rest draw after, without a scroll).
         out = {"render_ms": float(h("data-render-ms") or seen or "nan"), "wall_s": wall,
+               "all_ms": float(h("data-all-ms") or seen or "nan"),
                "rendered": h("data-rendered"), "errors": h("data-errors"),
                "timing": json.loads(h("data-timing") or "{}")}
         # The CPU time the load took, by process kind [s]: the work, whatever the load.
@@ -122,7 +131,7 @@ def main():
         subprocess.run([limbmatch, "run", str(root / "problems" / "sys_h_kinematic.json"), "--out", str(small),
                         "--quiet"], check=True)
         pages = {"1e5": page, "small": (small / "report.html").resolve()}
-        pages.update({str(p): p for p in extra})
+        pages.update(dict(extra))
         load_before = os.getloadavg()
         # Interleaved: each run loads every page once, so they share the load.
         loads = {name: [] for name in pages}
@@ -142,6 +151,7 @@ def main():
                 "report_bytes": p.stat().st_size,
                 "chromium_render_ms_median": round(statistics.median(render), 1),
                 "chromium_render_ms": [round(r) for r in render],
+                "chromium_all_drawn_ms_median": round(statistics.median(x["all_ms"] for x in xs), 1),
                 "chromium_wall_s_median": round(statistics.median(x["wall_s"] for x in xs), 2),
                 "page_timing_of_median_run": median_run["timing"],
                 "cpu_s_median": {k: round(statistics.median(x["cpu_s"].get(k, 0.0) for x in xs), 2)
@@ -161,6 +171,14 @@ def main():
         if profile:
             report["profile_self_ms"] = self_time(load_once(binary, page, True)["profile"])
         print(json.dumps(report, indent=2))
+        if write:
+            # For benchmarks/results.md (benchmarks/run --render-only renders it).
+            commit = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                                    capture_output=True, text=True).stdout.strip()
+            report.update(runs=runs, commit=commit,
+                          date_utc=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()))
+            report.pop("profile_self_ms", None)
+            (root / "benchmarks" / "report" / "results.json").write_text(json.dumps(report, indent=2) + "\n")
 
 
 main()

@@ -874,12 +874,15 @@ window.addEventListener('unhandledrejection', function (e) { limbmatchError(e.re
 (function () { var err = console.error; console.error = function () { limbmatchError(Array.prototype.join.call(arguments, ' ')); err.apply(console, arguments); }; })();
 )js";
 
-// Embeds the plots one after another (each shows as soon as it has drawn),
-// marks the page rendered once all have, and makes the tables sortable
-// (click a header; again to reverse). The page keeps how long it took:
-// data-render-ms on <html> (performance.now(), from navigation start) and
-// in data-timing the moments the scripts had run and the data was read, and
-// each plot's own milliseconds.
+// Draws the plots one after another, those in view first, then the rest
+// in the page's order (each shows as soon as it has drawn): each plot's
+// Vega-Lite spec compiled to Vega and run in a Vega View of its own. Makes
+// the tables sortable (click a header; again to reverse) and pages them.
+// The page keeps how long it took (performance.now(), from navigation
+// start): on <html>, data-render-ms once the plots in view have drawn (what
+// a reader waits for), data-all-ms and data-rendered (their number) once
+// every plot has, and in data-timing the moments the scripts had run and
+// the data was read, the plots in view, and each plot's own milliseconds.
 constexpr const char* kMain = R"js(
 (function () {
   var html = document.documentElement, timing = {scripts_ms: performance.now()};
@@ -887,17 +890,29 @@ constexpr const char* kMain = R"js(
   timing.data_ms = performance.now();
   timing.figures_ms = {};
   window.limbmatchViews = [];
-  var drawn = data.figures.reduce(function (previous, f) {
-    return previous.then(function () {
-      var start = performance.now();
-      return vegaEmbed('#fig-' + f.name, f.spec, {actions: false, renderer: f.renderer}).then(function (r) {
-        window.limbmatchViews.push({name: f.name, view: r.view});
-        timing.figures_ms[f.name] = Math.round(performance.now() - start);
-      });
+  function draw(f) {
+    var start = performance.now();
+    var view = new vega.View(vega.parse(vegaLite.compile(f.spec).spec),
+                             {renderer: f.renderer, container: '#fig-' + f.name, hover: true});
+    return view.runAsync().then(function () {
+      window.limbmatchViews.push({name: f.name, view: view});
+      timing.figures_ms[f.name] = Math.round(performance.now() - start);
     });
-  }, Promise.resolve());
-  drawn.then(function () {
+  }
+  function inView(f) {
+    var r = document.getElementById('fig-' + f.name).getBoundingClientRect();
+    return r.top < window.innerHeight && r.bottom > 0;
+  }
+  var shown = data.figures.filter(inView), rest = data.figures.filter(function (f) { return !inView(f); });
+  timing.in_view = shown.map(function (f) { return f.name; });
+  function chain(figures, from) {
+    return figures.reduce(function (previous, f) { return previous.then(function () { return draw(f); }); }, from);
+  }
+  var seen = chain(shown, Promise.resolve()).then(function () {
     html.setAttribute('data-render-ms', String(Math.round(performance.now())));
+  });
+  chain(rest, seen).then(function () {
+    html.setAttribute('data-all-ms', String(Math.round(performance.now())));
     html.setAttribute('data-timing', JSON.stringify(timing));
     html.setAttribute('data-rendered', String(data.figures.length));
   }, function (e) {
@@ -910,10 +925,12 @@ constexpr const char* kMain = R"js(
     var pager = document.createElement('div');
     pager.className = 'pager';
     table.parentNode.parentNode.insertBefore(pager, table.parentNode.nextSibling);
-    function show(p) {
+    // keep: the rows shown are already the page's (the HTML's first page).
+    function show(p, keep) {
       var n = all.length, pages = Math.max(1, Math.ceil(n / size));
       page = Math.min(Math.max(p, 0), pages - 1);
-      body.innerHTML = all.slice(page * size, (page + 1) * size).map(function (r) { return '<tr>' + r + '</tr>'; }).join('');
+      if (!keep)
+        body.innerHTML = all.slice(page * size, (page + 1) * size).map(function (r) { return '<tr>' + r + '</tr>'; }).join('');
       pager.innerHTML = '';
       if (pages === 1) return;
       [['first', 0], ['previous', page - 1], ['next', page + 1], ['last', pages - 1]].forEach(function (b) {
@@ -925,7 +942,7 @@ constexpr const char* kMain = R"js(
       });
       pager.appendChild(document.createTextNode('rows ' + (page * size + 1) + '-' + Math.min(n, (page + 1) * size) + ' of ' + n));
     }
-    if (all.length > size) show(0);
+    if (all.length > size) show(0, true);
     table.querySelectorAll('th').forEach(function (th, col) {
       th.addEventListener('click', function () {
         // Every row's sort keys, read once, at the first click.
@@ -1070,7 +1087,6 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
   o += inline_script(kErrorCatcher);
   o += inline_script(report_scripts::vega());
   o += inline_script(report_scripts::vega_lite());
-  o += inline_script(report_scripts::vega_embed());
   o += "</head>\n<body>\n<h1>limbmatch report</h1>\n<p class=\"note\">" + escape(source) + " &middot; run " +
        escape(results.value("run_id", std::string())) + " &middot; limbmatch " +
        escape(results.value("limbmatch_version", std::string())) + "</p>\n";

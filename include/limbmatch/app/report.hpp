@@ -71,7 +71,6 @@ std::vector<ReportTrajectory> read_report_trajectories(const std::string& dir, c
 namespace report_scripts {
 const std::string& vega();
 const std::string& vega_lite();
-const std::string& vega_embed();
 }  // namespace report_scripts
 
 }  // namespace limbmatch
