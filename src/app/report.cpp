@@ -874,15 +874,17 @@ window.addEventListener('unhandledrejection', function (e) { limbmatchError(e.re
 (function () { var err = console.error; console.error = function () { limbmatchError(Array.prototype.join.call(arguments, ' ')); err.apply(console, arguments); }; })();
 )js";
 
-// Draws the plots one after another, those in view first, then the rest
-// in the page's order (each shows as soon as it has drawn): each plot's
-// Vega-Lite spec compiled to Vega and run in a Vega View of its own. Makes
-// the tables sortable (click a header; again to reverse) and pages them.
-// The page keeps how long it took (performance.now(), from navigation
-// start): on <html>, data-render-ms once the plots in view have drawn (what
-// a reader waits for), data-all-ms and data-rendered (their number) once
-// every plot has, and in data-timing the moments the scripts had run and
-// the data was read, the plots in view, and each plot's own milliseconds.
+// Draws the plots one after another in the page's order (each shows as
+// soon as it has drawn): each plot's Vega-Lite spec compiled to Vega and run
+// in a Vega View of its own. Makes the tables sortable (click a header;
+// again to reverse) and pages them. The page keeps how long it took
+// (performance.now(), from navigation start): on <html>, data-render-ms
+// once the plots in the window have drawn (what a reader waits for: the
+// next plot's place lies below the window's bottom edge once those before
+// it are drawn), data-all-ms and data-rendered (their number) once every
+// plot has, and in data-timing the moments the scripts had run and the
+// data was read, the plots that were in view, and each plot's own
+// milliseconds.
 constexpr const char* kMain = R"js(
 (function () {
   var html = document.documentElement, timing = {scripts_ms: performance.now()};
@@ -899,19 +901,20 @@ constexpr const char* kMain = R"js(
       timing.figures_ms[f.name] = Math.round(performance.now() - start);
     });
   }
-  function inView(f) {
-    var r = document.getElementById('fig-' + f.name).getBoundingClientRect();
-    return r.top < window.innerHeight && r.bottom > 0;
-  }
-  var shown = data.figures.filter(inView), rest = data.figures.filter(function (f) { return !inView(f); });
-  timing.in_view = shown.map(function (f) { return f.name; });
-  function chain(figures, from) {
-    return figures.reduce(function (previous, f) { return previous.then(function () { return draw(f); }); }, from);
-  }
-  var seen = chain(shown, Promise.resolve()).then(function () {
+  // With the first k plots drawn: is every later one below the window?
+  var marked = false;
+  function markInView(k) {
+    if (marked) return;
+    var next = data.figures[k];
+    if (next && document.getElementById('fig-' + next.name).getBoundingClientRect().top < window.innerHeight) return;
+    marked = true;
+    timing.in_view = data.figures.slice(0, k).map(function (f) { return f.name; });
     html.setAttribute('data-render-ms', String(Math.round(performance.now())));
-  });
-  chain(rest, seen).then(function () {
+  }
+  markInView(0);
+  data.figures.reduce(function (previous, f, i) {
+    return previous.then(function () { return draw(f); }).then(function () { markInView(i + 1); });
+  }, Promise.resolve()).then(function () {
     html.setAttribute('data-all-ms', String(Math.round(performance.now())));
     html.setAttribute('data-timing', JSON.stringify(timing));
     html.setAttribute('data-rendered', String(data.figures.length));
