@@ -767,7 +767,7 @@ def report_page_md():
                  f"{p.get('chromium_all_drawn_ms_median', float('nan')):.0f} | "
                  f"{p['cpu_s_median'].get('renderer', float('nan')):.2f} "
                  f"[{', '.join(f'{x:.2f}' for x in p.get('renderer_cpu_s', []))}] | "
-                 f"{verdict(ok) if name == '1e5' else ''} |")
+                 f"{verdict(ok) if name.startswith('1e5 (now') else ''} |")
     return L
 
 
