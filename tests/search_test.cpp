@@ -31,6 +31,7 @@ const std::map<std::string, Pinned> kPinned = {
     {"transfemoral_winter.json", {3335, 234256}},
     {"transfemoral_amputation.json", {2926, 182505}},
     {"dantchev_two_mass_prosthesis.json", {154250, 3904576}},
+    {"dantchev_cone_socket.json", {7438, 244036}},  // cones fixed on the thigh
 };
 
 std::vector<std::filesystem::path> search_jobs() {
