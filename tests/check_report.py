@@ -128,9 +128,14 @@ def cone_segment(cone):
 def job_cones(job_file):
     """The cones a job file gives, per limb ("reference", "fixed thigh", ...)
     and link: the input that results.json's "cone" entries must carry."""
-    try:
-        job = json.load(open(job_file))
-    except (OSError, ValueError):
+    # As the run was given it: from where it ran, else from the source tree.
+    for path in (pathlib.Path(job_file), pathlib.Path(__file__).resolve().parents[1] / job_file):
+        try:
+            job = json.load(open(path))
+            break
+        except (OSError, ValueError):
+            continue
+    else:
         return None
     out = {}
     for link in ("thigh", "shank"):
