@@ -1,15 +1,17 @@
 #!/usr/bin/python3
 """Loads DIR/report.html in headless Chromium from disk, the network cut off
 (tests/chromium_pipe.py), waits until the page says every plot has drawn
-(data-rendered on <html>, set when every vegaEmbed promise resolved) and
+(data-rendered on <html>, set when every plot's Vega View has run) and
 checks what a reader would see: every plot drew marks (items of its Vega
-scene graph, and SVG paths or inked canvas pixels in its div), no script
+scene graph, and SVG paths or inked canvas pixels in its div), every cone
+of the drawings laid out with the size of its trapezoid, no script
 error (the page's own record and Chromium's console and exceptions), the
 tables page and sort, a screenshot that is not one colour (taken before
 the tables are touched). One browser serves every DIR given.
 Exit 0 if so, 1 with the problems on stderr, 77 if there is no chromium.
-`--time` prints the milliseconds from navigation to every plot drawn, as
-the page measured them (performance.now()), and the page's own split."""
+`--time` prints the milliseconds from navigation to the plots in view and
+to every plot drawn, as the page measured them (performance.now()), and the
+page's own split."""
 import io
 import json
 import os
@@ -70,6 +72,20 @@ TABLE_STATE = r"""
 })()
 """
 
+# Per leg drawing, each cone's drawn box (px) against the widths its
+# trapezoid's points give: the browser lays the cone out where the HTML says.
+DRAWING_STATE = r"""
+(function () {
+  return Array.prototype.map.call(document.querySelectorAll('svg.leg polygon.cone'), function (p) {
+    var box = p.getBBox(), xs = Array.prototype.map.call(p.points, function (q) { return q.x; }),
+        ys = Array.prototype.map.call(p.points, function (q) { return q.y; });
+    return {width: box.width, height: box.height, points_width: Math.max.apply(null, xs) - Math.min.apply(null, xs),
+            points_height: Math.max.apply(null, ys) - Math.min.apply(null, ys),
+            shown: p.getBoundingClientRect().width > 0};
+  });
+})()
+"""
+
 RENDERED = ("(function () { var h = document.documentElement;"
             " return h.getAttribute('data-rendered') || (h.getAttribute('data-errors') !== '0' && 'errors'); })()")
 
@@ -90,9 +106,13 @@ def check(browser, directory, show_time):
     attr = lambda name: browser.evaluate(session, f"document.documentElement.getAttribute('{name}')")  # noqa: E731
     if show_time:
         timing = json.loads(attr("data-timing") or "{}")
-        print(f"{page}: rendered in {attr('data-render-ms')} ms " + json.dumps(timing))
+        print(f"{page}: the plots in view drawn in {attr('data-render-ms')} ms, every plot in "
+              f"{attr('data-all-ms')} ms " + json.dumps(timing))
     if rendered != str(len(figures)):
         problems.append(f"data-rendered={rendered}, {len(figures)} figures")
+    seen, every = attr("data-render-ms"), attr("data-all-ms")
+    if seen is None or every is None or float(seen) > float(every):
+        problems.append(f"the plots in view drawn at {seen} ms, every plot at {every} ms")
     if attr("data-errors") != "0":
         problems.append(f"script errors: {attr('data-error-text')}")
     problems += [f"chromium: {e}" for e in browser.errors()]
@@ -104,6 +124,10 @@ def check(browser, directory, show_time):
         elif s["marks"] == 0 or (s["paths"] == 0 and s["ink"] == 0):
             problems.append(f"figure {f['name']}: {s['marks']} marks, {s['paths']} SVG paths, "
                             f"{s['ink']} canvas pixels drawn")
+    for i, c in enumerate(browser.evaluate(session, DRAWING_STATE) or []):
+        if not (c["shown"] and c["width"] > 0 and c["height"] > 0 and abs(c["width"] - c["points_width"]) < 0.5
+                and abs(c["height"] - c["points_height"]) < 0.5):
+            problems.append(f"cone {i} drawn as {c}")
     img = matplotlib.image.imread(io.BytesIO(browser.screenshot(session)), format="png")
     colours = {tuple(p) for p in img[::7, ::7].reshape(-1, img.shape[-1])[:, :3].tolist()}
     if len(colours) < 16:

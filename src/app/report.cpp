@@ -527,9 +527,24 @@ struct Drawing {
 
 constexpr double kPixelsPerMetre = 300.0;
 
+// A segment's cone (results.json's "cone" beside a segment made from one),
+// or nullptr.
+const Json* cone_of(const Json& segment) {
+  const auto it = segment.find("cone");
+  return it != segment.end() && it->is_object() ? &*it : nullptr;
+}
+
 std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
-  const double width = 250.0, top = 24.0, height = top + leg_length * kPixelsPerMetre + 52.0;
-  const double cx = 125.0;
+  // Cones are drawn with their real radii: the labels keep clear of the widest.
+  double widest = 0.0;
+  for (const char* link : {"thigh", "shank"})
+    if (d.limb->at(link).contains("segments"))
+      for (const Json& seg : d.limb->at(link).at("segments"))
+        if (const Json* c = cone_of(seg))
+          widest = std::max({widest, number(*c, "radius_proximal"), number(*c, "radius_distal")});
+  const double clear = widest * kPixelsPerMetre;
+  const double width = 250.0 + 2.0 * clear, top = 24.0, height = top + leg_length * kPixelsPerMetre + 52.0;
+  const double cx = width / 2;
   // Labels, moved apart after the parts are drawn: masses on the left,
   // segments on the right.
   struct Label {
@@ -541,8 +556,9 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
   // Disc area proportional to mass, the heaviest part 14 px in radius.
   auto radius = [&](double m) { return max_mass > 0.0 ? 14.0 * std::sqrt(std::max(m, 0.0) / max_mass) : 0.0; };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"leg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" role=\"img\"><title>" << escape(d.title + ", " + d.subtitle) << "</title>";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"leg\" data-px-per-m=\"" << kPixelsPerMetre << "\" width=\""
+    << width << "\" height=\"" << height << "\" viewBox=\"0 0 " << width << ' ' << height
+    << "\" role=\"img\"><title>" << escape(d.title + ", " + d.subtitle) << "</title>";
   double y0 = top;
   const char* links[] = {"thigh", "shank"};
   for (int li = 0; li < 2; ++li) {
@@ -556,6 +572,24 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
     if (link.contains("segments"))
       for (const Json& seg : link.at("segments")) {
         const double mass = number(seg, "mass"), com = number(seg, "com");
+        const bool residual = seg.value("role", std::string()) == "residual_limb";
+        if (const Json* c = cone_of(seg)) {
+          // A trapezoid to scale: the cone's length along the link, its radii across.
+          const double a = y0 + number(*c, "start") * kPixelsPerMetre;
+          const double b = a + number(*c, "length") * kPixelsPerMetre;
+          const double rp = number(*c, "radius_proximal") * kPixelsPerMetre;
+          const double rd = number(*c, "radius_distal") * kPixelsPerMetre;
+          o << "<polygon class=\"cone\" points=\"" << cx - rp << ',' << a << ' ' << cx + rp << ',' << a << ' '
+            << cx + rd << ',' << b << ' ' << cx - rd << ',' << b << "\" fill=\""
+            << (residual ? "url(#hatch)" : "#d0d0d0") << "\" stroke=\"#000\" opacity=\"0.85\"><title>cone "
+            << num(mass) << " kg, radius " << num(number(*c, "radius_proximal")) << " m to "
+            << num(number(*c, "radius_distal")) << " m over " << num(number(*c, "length")) << " m from "
+            << num(number(*c, "start")) << " m, centre of mass at " << num(com) << " m</title></polygon>";
+          labels.push_back({true, y0 + com * kPixelsPerMetre + 4, num(mass) + " kg" + (residual ? " (residual)" : "")});
+          m += mass;
+          s += mass * com;
+          continue;
+        }
         const double inertia = seg.contains("inertia_com")
                                    ? number(seg, "inertia_com")
                                    : number(seg, "inertia_proximal") - mass * com * com;
@@ -563,7 +597,6 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
         const double rod = mass > 0.0 ? std::sqrt(std::max(12.0 * inertia / mass, 0.0)) : 0.0;
         const double a = std::max(0.0, com - rod / 2), b = std::min(length, com + rod / 2);
         const double w = std::max(2.0 * radius(mass) * 0.6, 3.0);
-        const bool residual = seg.value("role", std::string()) == "residual_limb";
         o << "<rect class=\"segment\" x=\"" << cx - w / 2 << "\" y=\"" << y0 + a * kPixelsPerMetre << "\" width=\""
           << w << "\" height=\"" << std::max((b - a) * kPixelsPerMetre, 2.0) << "\" fill=\""
           << (residual ? "url(#hatch)" : "#b0b0b0") << "\" stroke=\"#000\" opacity=\"0.85\"><title>segment "
@@ -604,7 +637,7 @@ std::string leg_svg(const Drawing& d, double max_mass, double leg_length) {
   for (const Label& l : labels) {
     const double y = std::max(l.y, next[l.right]);
     next[l.right] = y + 11.0;
-    o << "<text x=\"" << (l.right ? cx + 12 : cx - 16) << "\" y=\"" << y << "\" font-size=\"10\" text-anchor=\""
+    o << "<text x=\"" << (l.right ? cx + std::max(12.0, clear + 4) : cx - std::max(16.0, clear + 4)) << "\" y=\"" << y << "\" font-size=\"10\" text-anchor=\""
       << (l.right ? "start" : "end") << "\">" << escape(l.text) << "</text>";
   }
   o << "<text x=\"" << cx << "\" y=\"" << height - 22 << "\" font-size=\"11\" font-weight=\"bold\" "
@@ -654,7 +687,8 @@ std::string drawings_html(const Json& results) {
   out += "</div><p class=\"note\">To scale (" + num(kPixelsPerMetre / 100.0) +
          " px per cm), hip at the top. Disc and bar areas are proportional to mass: black discs are the "
          "design's free masses, white discs fixed parts, grey bars rigid segments (the length of a uniform rod "
-         "with the segment's inertia), hatched the residual limb; the crossed red circles mark each link's "
+         "with the segment's inertia); light grey trapezoids are parts given as truncated cones, drawn where "
+         "they sit with their real radii; hatched the residual limb; the crossed red circles mark each link's "
          "centre of mass.</p>";
   return out;
 }
@@ -840,12 +874,17 @@ window.addEventListener('unhandledrejection', function (e) { limbmatchError(e.re
 (function () { var err = console.error; console.error = function () { limbmatchError(Array.prototype.join.call(arguments, ' ')); err.apply(console, arguments); }; })();
 )js";
 
-// Embeds the plots one after another (each shows as soon as it has drawn),
-// marks the page rendered once all have, and makes the tables sortable
-// (click a header; again to reverse). The page keeps how long it took:
-// data-render-ms on <html> (performance.now(), from navigation start) and
-// in data-timing the moments the scripts had run and the data was read, and
-// each plot's own milliseconds.
+// Draws the plots one after another in the page's order (each shows as
+// soon as it has drawn): each plot's Vega-Lite spec compiled to Vega and run
+// in a Vega View of its own. Makes the tables sortable (click a header;
+// again to reverse) and pages them. The page keeps how long it took
+// (performance.now(), from navigation start): on <html>, data-render-ms
+// once the plots in the window have drawn (what a reader waits for: the
+// next plot's place lies below the window's bottom edge once those before
+// it are drawn), data-all-ms and data-rendered (their number) once every
+// plot has, and in data-timing the moments the scripts had run and the
+// data was read, the plots that were in view, and each plot's own
+// milliseconds.
 constexpr const char* kMain = R"js(
 (function () {
   var html = document.documentElement, timing = {scripts_ms: performance.now()};
@@ -853,17 +892,30 @@ constexpr const char* kMain = R"js(
   timing.data_ms = performance.now();
   timing.figures_ms = {};
   window.limbmatchViews = [];
-  var drawn = data.figures.reduce(function (previous, f) {
-    return previous.then(function () {
-      var start = performance.now();
-      return vegaEmbed('#fig-' + f.name, f.spec, {actions: false, renderer: f.renderer}).then(function (r) {
-        window.limbmatchViews.push({name: f.name, view: r.view});
-        timing.figures_ms[f.name] = Math.round(performance.now() - start);
-      });
+  function draw(f) {
+    var start = performance.now();
+    var view = new vega.View(vega.parse(vegaLite.compile(f.spec).spec),
+                             {renderer: f.renderer, container: '#fig-' + f.name, hover: true});
+    return view.runAsync().then(function () {
+      window.limbmatchViews.push({name: f.name, view: view});
+      timing.figures_ms[f.name] = Math.round(performance.now() - start);
     });
-  }, Promise.resolve());
-  drawn.then(function () {
+  }
+  // With the first k plots drawn: is every later one below the window?
+  var marked = false;
+  function markInView(k) {
+    if (marked) return;
+    var next = data.figures[k];
+    if (next && document.getElementById('fig-' + next.name).getBoundingClientRect().top < window.innerHeight) return;
+    marked = true;
+    timing.in_view = data.figures.slice(0, k).map(function (f) { return f.name; });
     html.setAttribute('data-render-ms', String(Math.round(performance.now())));
+  }
+  markInView(0);
+  data.figures.reduce(function (previous, f, i) {
+    return previous.then(function () { return draw(f); }).then(function () { markInView(i + 1); });
+  }, Promise.resolve()).then(function () {
+    html.setAttribute('data-all-ms', String(Math.round(performance.now())));
     html.setAttribute('data-timing', JSON.stringify(timing));
     html.setAttribute('data-rendered', String(data.figures.length));
   }, function (e) {
@@ -876,10 +928,12 @@ constexpr const char* kMain = R"js(
     var pager = document.createElement('div');
     pager.className = 'pager';
     table.parentNode.parentNode.insertBefore(pager, table.parentNode.nextSibling);
-    function show(p) {
+    // keep: the rows shown are already the page's (the HTML's first page).
+    function show(p, keep) {
       var n = all.length, pages = Math.max(1, Math.ceil(n / size));
       page = Math.min(Math.max(p, 0), pages - 1);
-      body.innerHTML = all.slice(page * size, (page + 1) * size).map(function (r) { return '<tr>' + r + '</tr>'; }).join('');
+      if (!keep)
+        body.innerHTML = all.slice(page * size, (page + 1) * size).map(function (r) { return '<tr>' + r + '</tr>'; }).join('');
       pager.innerHTML = '';
       if (pages === 1) return;
       [['first', 0], ['previous', page - 1], ['next', page + 1], ['last', pages - 1]].forEach(function (b) {
@@ -891,7 +945,7 @@ constexpr const char* kMain = R"js(
       });
       pager.appendChild(document.createTextNode('rows ' + (page * size + 1) + '-' + Math.min(n, (page + 1) * size) + ' of ' + n));
     }
-    if (all.length > size) show(0);
+    if (all.length > size) show(0, true);
     table.querySelectorAll('th').forEach(function (th, col) {
       th.addEventListener('click', function () {
         // Every row's sort keys, read once, at the first click.
@@ -1036,7 +1090,6 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
   o += inline_script(kErrorCatcher);
   o += inline_script(report_scripts::vega());
   o += inline_script(report_scripts::vega_lite());
-  o += inline_script(report_scripts::vega_embed());
   o += "</head>\n<body>\n<h1>limbmatch report</h1>\n<p class=\"note\">" + escape(source) + " &middot; run " +
        escape(results.value("run_id", std::string())) + " &middot; limbmatch " +
        escape(results.value("limbmatch_version", std::string())) + "</p>\n";
