@@ -764,17 +764,19 @@ def report_page_md():
          f"each page loaded {doc['runs']} times in a fresh Chromium (1280 × 2400 px), the pages "
          "interleaved run by run; medians, the runs in brackets. Load average "
          f"{doc['load_average_before'][0]:.2f} before, {doc['load_average_after'][0]:.2f} after. "
-         "Target: the 1e5 report drawn in under 3 s (reported, not asserted).\n",
+         "Target: the 1e5 report drawn in under 3 s, every plot (reported, not asserted).\n",
          "| page | size | plots in view drawn [ms] | every plot drawn [ms] | renderer CPU [s] | |",
          "|---|---|---|---|---|---|"]
     for name, p in doc["pages"].items():
-        ok = p["chromium_render_ms_median"] < 3000
+        # Judged on every plot drawn, the stricter of the two times.
+        ok = p.get("chromium_all_drawn_ms_median", p["chromium_render_ms_median"]) < 3000
+        judged = name == "1e5" or name.startswith("1e5 (now")
         L.append(f"| {name} | {p['report_bytes'] / 1e6:.2f} MB | {p['chromium_render_ms_median']:.0f} "
                  f"[{', '.join(str(x) for x in p['chromium_render_ms'])}] | "
                  f"{p.get('chromium_all_drawn_ms_median', float('nan')):.0f} | "
                  f"{p['cpu_s_median'].get('renderer', float('nan')):.2f} "
                  f"[{', '.join(f'{x:.2f}' for x in p.get('renderer_cpu_s', []))}] | "
-                 f"{verdict(ok) if name.startswith('1e5 (now') else ''} |")
+                 f"{verdict(ok) if judged else ''} |")
     return L
 
 
