@@ -914,12 +914,12 @@ def report_md(info, res, rounds_n, reps, plot_files):
     if e2e.get("available"):
         ph = "; ".join(f"{k} {fmt_t(v)}" for k, v in e2e["phases"].items() if v) or "none reported"
         row("End to end, `limbmatch run problems/sys_h_kinematic.json`", fmt_t(e2e["wall"]),
-            "", "", "≤ 1 s wall", e2e["wall"]["median"] <= 1.0)
+            "", "", "≤ 100 ms wall", e2e["wall"]["median"] <= 0.1)
         L.append(f"\nEnd-to-end phases (results.json `seconds`, median [min–max] over {rounds_n} runs; "
                  f"the rest of the wall time lies outside the phases that results.json reports): {ph}\n")
     else:
         row("End to end, `limbmatch run` on the Sys H kinematic job", "not available", "", "",
-            "≤ 1 s wall", None)
+            "≤ 100 ms wall", None)
         L.append(f"\nEnd to end: {e2e.get('reason')}; the harness runs it as soon as it exists.\n")
 
     pr = res.get("profiles") or {}
