@@ -61,6 +61,9 @@ class Server {
 
   void start() {
     log_ = data_ + ".log." + std::to_string(starts_++);
+    // A log an earlier process of the same pid left would show its port
+    // until the child truncates it: gone before the child starts.
+    fs::remove(log_);
     std::vector<std::string> args = {LIMBMATCH_CLI, "serve", "--data", data_, "--port", "0"};
     args.insert(args.end(), extra_.begin(), extra_.end());
     pid_ = ::fork();
