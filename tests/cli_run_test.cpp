@@ -304,10 +304,30 @@ pid_t start_cli(const std::vector<std::string>& args, const std::string& log) {
   return pid;
 }
 
+// Waits (at most 10 s) until `pid` catches SIGINT, read from the kernel's
+// /proc/PID/status: a SIGINT sent while the program still loads, before it
+// installs its handler, kills it by the default action, which says nothing
+// of the program (it happened under AddressSanitizer on a loaded machine).
+void wait_until_catching_sigint(pid_t pid) {
+  const std::string status = "/proc/" + std::to_string(pid) + "/status";
+  for (int i = 0; i < 10000; ++i) {
+    std::ifstream in(status);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("State:", 0) == 0 && line.find('Z') != std::string::npos) return;  // exited
+      if (line.rfind("SigCgt:", 0) == 0 &&
+          (std::stoull(line.substr(7), nullptr, 16) & (1ull << (SIGINT - 1))) != 0)
+        return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+// The delay counts from the moment the program catches SIGINT.
 Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::milliseconds delay,
                             const std::string& log) {
   const pid_t pid = start_cli(args, log);
   if (pid < 0) return {};
+  wait_until_catching_sigint(pid);
   std::this_thread::sleep_for(delay);
   const auto sent = std::chrono::steady_clock::now();
   ::kill(pid, SIGINT);

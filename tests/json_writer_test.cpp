@@ -98,6 +98,28 @@ TEST(JsonWriter, LargeArrayElementByElement) {
 // The writer gathers its text but hands a large document to the stream
 // while it is still being written (its buffer stays bounded), and the whole
 // text once it is complete, with the writer still alive.
+// A writer destroyed while an exception unwinds the stack, over a stream
+// that throws too (an output file whose write was cancelled): the second
+// exception stays inside the destructor instead of terminating the program.
+TEST(JsonWriter, AStreamThatThrowsWhileTheStackUnwindsDoesNotTerminate) {
+  struct Throwing : std::streambuf {
+    int_type overflow(int_type) override { throw std::runtime_error("write cancelled"); }
+    std::streamsize xsputn(const char*, std::streamsize) override {
+      throw std::runtime_error("write cancelled");
+    }
+  };
+  Throwing buffer;
+  std::ostream os(&buffer);
+  EXPECT_THROW(
+      {
+        JsonWriter w(os, 2);
+        w.begin_array();
+        w.number(1.0);
+        throw std::logic_error("unwinding");
+      },
+      std::logic_error);
+}
+
 TEST(JsonWriter, HandsALargeDocumentToTheStreamInPieces) {
   std::ostringstream out;
   JsonWriter w(out, 2);

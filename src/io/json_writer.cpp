@@ -13,7 +13,16 @@ JsonWriter::JsonWriter(std::ostream& os, int indent) : os_(os), out_(os.rdbuf())
   buffer_.reserve(kFlushBytes + 4096);
 }
 
-JsonWriter::~JsonWriter() { flush(); }
+// A destructor must not throw. The text still buffered here is a document
+// left unfinished by an exception (a finished one was handed over when it
+// completed), and the stream may throw while the stack unwinds (an output
+// file's cancelled or failed write): then the text is not wanted.
+JsonWriter::~JsonWriter() {
+  try {
+    flush();
+  } catch (...) {
+  }
+}
 
 void JsonWriter::flush() {
   if (buffer_.empty()) return;
