@@ -123,7 +123,8 @@ JointForces joint_forces(const SwingModel& m, const LinkTrig& t, const Vec2& qd,
   const double w1 = qd[0] * qd[0], w2 = qd[1] * qd[1];
   const double a1x = qdd[0] * t.c1 - w1 * t.s1, a1y = qdd[0] * t.s1 - w1 * -t.c1;
   const double a2x = qdd[1] * t.c2 - w2 * t.s2, a2y = qdd[1] * t.s2 - w2 * -t.c2;
-  // The weight terms c g up, up = (0, 1).
+  // The weight terms c g up, up = (0, 1); the x parts keep their `+ c g 0`
+  // of the vector form (it turns a -0 into +0: the same bits as before).
   const double kg = c.k * m.gravity, sg = c.s * m.gravity, sl1 = c.s * m.l1;
   const double hx = (c.e * a1x + c.d * a2x) + kg * 0.0, hy = (c.e * a1y + c.d * a2y) + kg;
   const double kx = (sl1 * a1x + c.d * a2x) + sg * 0.0, ky = (sl1 * a1y + c.d * a2y) + sg;

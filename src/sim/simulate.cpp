@@ -150,13 +150,8 @@ class Driver {
     s.state = swing_state(x);
     const LinkTrig tr = link_trig(q_of(x));
     const Vec2 qd = qd_of(x);
-    Vec2 qdd;
-    if (locked_) {
-      const double a = locked_acc(sys_, x[0], x[2], torques_of(sc_, t));
-      qdd = {a, a};
-    } else {
-      qdd = free_acc(sys_, tr, qd, torques_of(sc_, t));
-    }
+    // A locked knee's acceleration needs no trigonometry of both links.
+    const Vec2 qdd = locked_ ? accelerations(x, t) : free_acc(sys_, tr, qd, torques_of(sc_, t));
     s.theta1_acc = qdd[0];
     s.phi_acc = qdd[1];
     s.forces = forces_of(sys_, tr, qd, qdd);
