@@ -33,6 +33,8 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
+# zlib (Debian: zlib1g-dev) for the output manifest's CRC-32.
+find_package(ZLIB REQUIRED)
 # SLEEF (Debian: libsleef-dev) for the vectorised sine-cosine of the swing's
 # right-hand side (dynamics/link_trig.hpp). No CMake config: its header and
 # library sit in the compiler's default paths, so the layer links it by name

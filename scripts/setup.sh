@@ -10,7 +10,7 @@ packages=(
   g++ cmake make pkg-config
   clang libclang-rt-14-dev
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libtbb-dev libsleef-dev
-  nlohmann-json3-dev libboost-dev libcli11-dev libcpp-httplib-dev libsqlite3-dev
+  nlohmann-json3-dev zlib1g-dev libboost-dev libcli11-dev libcpp-httplib-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-jsonschema
   openapi-specification  # the OpenAPI 3.0 JSON Schema, to check schema/openapi.json

@@ -43,7 +43,8 @@ limbmatch_layer(io
           io/output_files.cpp io/json_writer.cpp io/simulation_json.cpp io/design_json.cpp
           io/coefficients_json.cpp
   LAYERS search verify
-  PUBLIC nlohmann_json::nlohmann_json)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE ZLIB::ZLIB)
 
 # The Vega and Vega-Lite scripts that report.html inlines, from
 # report/node_modules (versions pinned by report/package-lock.json; `npm ci`

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "limbmatch/app/report.hpp"
+#include "limbmatch/core/format.hpp"
 #include "limbmatch/io/json_input.hpp"
 #include "limbmatch/io/output_files.hpp"
 #include "limbmatch/io/simulation_json.hpp"
@@ -203,6 +206,40 @@ TEST(ReadSamplesCsv, ReadsBackWhatWriteSamplesCsvWrote) {
     EXPECT_EQ(a.energy, b.energy);
     EXPECT_EQ(a.locked, b.locked);
   }
+}
+
+// Every cell is format_number's text (the shortest that reads back), also at
+// the longest such texts, signed zero and the values that are no numbers.
+TEST(ReadSamplesCsv, EveryCellIsTheNumbersShortestText) {
+  const double extremes[] = {-2.2250738585072014e-308, -1.7976931348623157e308, 4.9406564584124654e-324,
+                             -0.0, 0.1 + 0.2, -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN()};
+  std::vector<Sample> samples;
+  for (double x : extremes) {
+    Sample s;
+    s.t = s.state.theta1 = s.state.phi = s.state.theta1_rate = s.state.phi_rate = x;
+    s.theta1_acc = s.phi_acc = s.energy = x;
+    s.forces.hip = s.forces.knee = s.forces.hip_link = s.forces.knee_link = s.foot = Vec2(x, x);
+    s.locked = std::signbit(x);
+    samples.push_back(s);
+  }
+  std::stringstream csv;
+  write_samples_csv(csv, samples);
+  std::string line;
+  std::getline(csv, line);  // the header
+  for (const Sample& s : samples) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::string want;
+    for (double x : {s.t, s.state.theta1, s.state.knee(), s.state.phi, s.state.theta1_rate,
+                     s.state.knee_rate(), s.state.phi_rate, s.theta1_acc, s.knee_acc(), s.phi_acc,
+                     s.energy, s.forces.hip.x(), s.forces.hip.y(), s.forces.knee.x(),
+                     s.forces.knee.y(), s.forces.hip_link.x(), s.forces.hip_link.y(),
+                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()})
+      want += format_number(x) + ',';
+    want += s.locked ? "1" : "0";
+    EXPECT_EQ(line, want);
+  }
+  EXPECT_FALSE(std::getline(csv, line));
 }
 
 TEST(ReadSamplesCsv, NamesTheLineAndColumnThatDoNotRead) {

@@ -1,6 +1,7 @@
 #include "limbmatch/app/report.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -71,9 +72,12 @@ std::string script_json(const Json& j) {
 // A plotted value to 6 significant digits: a plot shows no more, and the
 // page stays small.
 double plotted(double x) {
+  // printf's "%.6g" read back (to_chars with a precision is printf's text).
   char text[32];
-  std::snprintf(text, sizeof text, "%.6g", x);
-  return std::strtod(text, nullptr);
+  const auto written = std::to_chars(text, text + sizeof text, x, std::chars_format::general, 6);
+  double y = x;
+  std::from_chars(text, written.ptr, y);
+  return y;
 }
 
 double number(const Json& j, const char* key, double otherwise = 0.0) {
@@ -1080,7 +1084,7 @@ std::vector<ReportFigure> report_figures(const Json& results, const std::vector<
 }
 
 std::string report_html(const Json& results, const std::vector<ReportTrajectory>& trajectories) {
-  const std::vector<ReportFigure> figures = report_figures(results, trajectories);
+  std::vector<ReportFigure> figures = report_figures(results, trajectories);
   const std::string source = results.value("source", std::string());
   std::string o;
   o.reserve(1 << 20);
@@ -1112,8 +1116,9 @@ std::string report_html(const Json& results, const std::vector<ReportTrajectory>
                {"page_rows", kReportPageRows},
                {"tables", std::move(tables)},
                {"figures", Json::array()}};
-  for (const ReportFigure& f : figures)
-    data["figures"].push_back({{"name", f.name}, {"title", f.title}, {"renderer", f.renderer}, {"spec", f.spec}});
+  for (ReportFigure& f : figures)
+    data["figures"].push_back(
+        {{"name", f.name}, {"title", f.title}, {"renderer", f.renderer}, {"spec", std::move(f.spec)}});
   o += "<script type=\"application/json\" id=\"limbmatch-data\">" + script_json(data) + "</script>\n";
   o += inline_script(kMain);
   o += "</body>\n</html>\n";

@@ -11,11 +11,11 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <boost/crc.hpp>
 #include <boost/uuid/uuid_generators.hpp>
 #include <boost/uuid/uuid_io.hpp>
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "limbmatch/io/json_input.hpp"
 
@@ -120,6 +120,18 @@ void fsync_directory(const std::string& dir) {
   ::close(fd);
 }
 
+// zlib's CRC-32 (several bytes a step; Boost.CRC's byte-at-a-time table
+// was ~8 % of a small run's CPU), fed in pieces its uInt length can hold.
+uLong crc32_of(uLong crc, const char* p, std::size_t n) {
+  while (n > 0) {
+    const uInt piece = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(p), piece);
+    p += piece;
+    n -= piece;
+  }
+  return crc;
+}
+
 // A file written through a buffer, counting its bytes and their CRC-32, and
 // polling a cancellation token every 1 MiB.
 class StagedFile : public std::streambuf {
@@ -144,7 +156,7 @@ class StagedFile : public std::streambuf {
     if (::close(fd) != 0 || !ok)
       throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
     entry.bytes = bytes_;
-    entry.crc32 = crc_.checksum();
+    entry.crc32 = static_cast<std::uint32_t>(crc_);
   }
 
  protected:
@@ -161,7 +173,7 @@ class StagedFile : public std::streambuf {
   void drain() {
     const char* p = pbase();
     std::size_t left = static_cast<std::size_t>(pptr() - pbase());
-    crc_.process_bytes(p, left);
+    crc_ = crc32_of(crc_, p, left);
     bytes_ += left;
     while (left > 0) {
       const ssize_t n = ::write(fd_, p, left);
@@ -184,7 +196,7 @@ class StagedFile : public std::streambuf {
   int fd_ = -1;
   char buffer_[1 << 16];
   std::uint64_t bytes_ = 0, next_poll_ = std::uint64_t{1} << 20;
-  boost::crc_32_type crc_;
+  uLong crc_ = crc32(0L, Z_NULL, 0);
 };
 
 std::string crc_text(std::uint32_t crc) {
@@ -329,9 +341,8 @@ void replace_in_output_set(const std::string& dir, const std::string& name, cons
   std::optional<Json> manifest = read_manifest(dir);
   write_file_atomically((fs::path(dir) / name).string(), content);
   if (!manifest || !manifest->contains("files") || !(*manifest)["files"].is_array()) return;
-  boost::crc_32_type crc;
-  crc.process_bytes(content.data(), content.size());
-  const Json entry = {{"name", name}, {"bytes", content.size()}, {"crc32", crc_text(crc.checksum())}};
+  const auto crc = static_cast<std::uint32_t>(crc32_of(crc32(0L, Z_NULL, 0), content.data(), content.size()));
+  const Json entry = {{"name", name}, {"bytes", content.size()}, {"crc32", crc_text(crc)}};
   Json& files = (*manifest)["files"];
   const auto it = std::find_if(files.begin(), files.end(),
                                [&](const Json& f) { return f.value("name", std::string()) == name; });
@@ -357,14 +368,14 @@ std::vector<std::string> check_output_set(const std::string& dir, std::string* r
       problems.push_back(name + ": missing");
       continue;
     }
-    boost::crc_32_type crc;
+    uLong crc = crc32(0L, Z_NULL, 0);
     std::uint64_t bytes = 0;
     char buffer[1 << 16];
     while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-      crc.process_bytes(buffer, static_cast<std::size_t>(in.gcount()));
+      crc = crc32_of(crc, buffer, static_cast<std::size_t>(in.gcount()));
       bytes += static_cast<std::uint64_t>(in.gcount());
     }
-    if (bytes != f.value("bytes", std::uint64_t{0}) || crc_text(crc.checksum()) != f.value("crc32", std::string()))
+    if (bytes != f.value("bytes", std::uint64_t{0}) || crc_text(static_cast<std::uint32_t>(crc)) != f.value("crc32", std::string()))
       problems.push_back(name + ": differs from the manifest (another run's file)");
   }
   return problems;

@@ -166,14 +166,22 @@ void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples) {
   out << "t,hip,knee,shank,hip_rate,knee_rate,shank_rate,hip_acc,knee_acc,shank_acc,energy,"
          "hip_force_x,hip_force_y,knee_force_x,knee_force_y,hip_force_radial,"
          "hip_force_tangential,knee_force_radial,knee_force_tangential,foot_x,foot_y,locked\n";
+  // A line at a time into one buffer: format_number's text (the shortest
+  // that reads back), without a string and a stream insertion per number.
+  char line[22 * 32];
   for (const Sample& s : samples) {
+    char* p = line;
     for (double x : {s.t, s.state.theta1, s.state.knee(), s.state.phi, s.state.theta1_rate,
                      s.state.knee_rate(), s.state.phi_rate, s.theta1_acc, s.knee_acc(), s.phi_acc,
                      s.energy, s.forces.hip.x(), s.forces.hip.y(), s.forces.knee.x(),
                      s.forces.knee.y(), s.forces.hip_link.x(), s.forces.hip_link.y(),
-                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()})
-      out << format_number(x) << ',';
-    out << (s.locked ? 1 : 0) << '\n';
+                     s.forces.knee_link.x(), s.forces.knee_link.y(), s.foot.x(), s.foot.y()}) {
+      p = std::to_chars(p, line + sizeof line, x).ptr;  // at most 24 characters
+      *p++ = ',';
+    }
+    *p++ = s.locked ? '1' : '0';
+    *p++ = '\n';
+    out.write(line, p - line);
   }
 }
 

@@ -177,6 +177,12 @@ void solve(const limbmatch_nlp& nlp, const limbmatch_ipopt_settings& settings,
   // MUMPS over-allocates 1000 % by default; the systems here are tiny.
   o.SetIntegerValue("mumps_mem_percent", 100);
   o.SetStringValue("hessian_approximation", "exact");
+  // A backsolve is refined only when its residual asks for it (above
+  // residual_ratio_max), not at least once: a system this small is solved
+  // accurately by its factorisation. On problems/sys_h_kinematic.json the
+  // certificates take the same 53 iterations and reach the same optima
+  // (objectives to 2e-15), in ~18 % less time.
+  o.SetIntegerValue("min_refinement_steps", 0);
   if (settings.warm_start) {
     // x0 is another solver's optimum. By default Ipopt moves it 1e-2 inside
     // its bounds with the barrier parameter at 0.1 and walks back; begin at
