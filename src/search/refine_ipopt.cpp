@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -162,43 +163,60 @@ void set_message(limbmatch_nlp_outcome& out, const std::string& text) {
   out.message[n] = '\0';
 }
 
+// One application for every solve of the process: its options' registration
+// and journalist are made once, not per solve (about 0.3 ms a solve:
+// problems/sys_h_kinematic.json's refine phase 19.1 -> 17.6 ms, the same
+// bits). The solves are serialised (the mutex below;
+// the loader serialises them too, for MUMPS's sake), and each sets every
+// option that differs between solves.
+Ipopt::IpoptApplication* application() {
+  static Ipopt::SmartPtr<Ipopt::IpoptApplication> app = [] {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
+    Ipopt::OptionsList& o = *a->Options();
+    o.SetIntegerValue("print_level", 0);
+    o.SetStringValue("sb", "yes");  // no banner
+    // Keep the bounds exact: Ipopt relaxes them by 1e-8 by default, and
+    // projecting back afterwards would break the equalities at that level.
+    o.SetNumericValue("bound_relax_factor", 0.0);
+    // MUMPS over-allocates 1000 % by default; the systems here are tiny.
+    o.SetIntegerValue("mumps_mem_percent", 100);
+    o.SetStringValue("hessian_approximation", "exact");
+    // A backsolve is refined only when its residual asks for it (above
+    // residual_ratio_max), not at least once: a system this small is solved
+    // accurately by its factorisation. On problems/sys_h_kinematic.json the
+    // certificates take the same 53 iterations and reach the same optima
+    // (objectives to 2e-15), in ~18 % less time.
+    o.SetIntegerValue("min_refinement_steps", 0);
+    if (a->Initialize("") != Ipopt::Solve_Succeeded) a = nullptr;
+    return a;
+  }();
+  return Ipopt::IsValid(app) ? Ipopt::GetRawPtr(app) : nullptr;
+}
+
 void solve(const limbmatch_nlp& nlp, const limbmatch_ipopt_settings& settings,
            limbmatch_nlp_outcome& out) {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *app->Options();
-  o.SetIntegerValue("print_level", 0);
-  o.SetStringValue("sb", "yes");  // no banner
-  o.SetNumericValue("tol", settings.tol);
-  o.SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
-  // Keep the bounds exact: Ipopt relaxes them by 1e-8 by default, and
-  // projecting back afterwards would break the equalities at that level.
-  o.SetNumericValue("bound_relax_factor", 0.0);
-  o.SetIntegerValue("max_iter", settings.max_iter);
-  // MUMPS over-allocates 1000 % by default; the systems here are tiny.
-  o.SetIntegerValue("mumps_mem_percent", 100);
-  o.SetStringValue("hessian_approximation", "exact");
-  // A backsolve is refined only when its residual asks for it (above
-  // residual_ratio_max), not at least once: a system this small is solved
-  // accurately by its factorisation. On problems/sys_h_kinematic.json the
-  // certificates take the same 53 iterations and reach the same optima
-  // (objectives to 2e-15), in ~18 % less time.
-  o.SetIntegerValue("min_refinement_steps", 0);
-  if (settings.warm_start) {
-    // x0 is another solver's optimum. By default Ipopt moves it 1e-2 inside
-    // its bounds with the barrier parameter at 0.1 and walks back; begin at
-    // it instead, the barrier small and the bound multipliers consistent
-    // with it. On problems/sys_h_kinematic.json's five certificates: 53
-    // iterations instead of 82 (mu_init 1e-4 to 1e-9 gave 53-90), each
-    // optimum the same to 2e-11.
-    o.SetNumericValue("bound_push", 1e-10);
-    o.SetNumericValue("bound_frac", 1e-10);
-    o.SetNumericValue("mu_init", 1e-7);
-    o.SetStringValue("bound_mult_init_method", "mu-based");
-  }
-  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+  static std::mutex one_at_a_time;
+  const std::lock_guard lock(one_at_a_time);
+  Ipopt::IpoptApplication* app = application();
+  if (app == nullptr) {
     set_message(out, "Ipopt initialisation failed");
     return;
   }
+  Ipopt::OptionsList& o = *app->Options();
+  o.SetNumericValue("tol", settings.tol);
+  o.SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
+  o.SetIntegerValue("max_iter", settings.max_iter);
+  // x0 is another solver's optimum when warm_start is set. By default Ipopt
+  // moves it 1e-2 inside its bounds with the barrier parameter at 0.1 and
+  // walks back; begin at it instead, the barrier small and the bound
+  // multipliers consistent with it. On problems/sys_h_kinematic.json's five
+  // certificates: 53 iterations instead of 82 (mu_init 1e-4 to 1e-9 gave
+  // 53-90), each optimum the same to 2e-11. Otherwise Ipopt's defaults.
+  const bool warm = settings.warm_start != 0;
+  o.SetNumericValue("bound_push", warm ? 1e-10 : 1e-2);
+  o.SetNumericValue("bound_frac", warm ? 1e-10 : 1e-2);
+  o.SetNumericValue("mu_init", warm ? 1e-7 : 0.1);
+  o.SetStringValue("bound_mult_init_method", warm ? "mu-based" : "constant");
   Ipopt::SmartPtr<DesignTnlp> tnlp = new DesignTnlp(nlp);
   const Ipopt::ApplicationReturnStatus s =
       app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
