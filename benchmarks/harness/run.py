@@ -31,7 +31,7 @@ JOBS = HERE / "jobs"
 
 WANTED_TARGETS = ["limbmatch", "dynamics_bench", "refine_bench", "simulate_bench",
                   "enumerate_bench", "swing_scaling_bench", "search_scaling_bench",
-                  "serve_load",
+                  "nearest_bench", "serve_load",
                   "_limbmatch"]  # the Python module (python_bench.py)
 # Built but not Google Benchmark programs: serve_load is serve_bench.py's client.
 NOT_GBENCH = {"limbmatch", "serve_load", "_limbmatch"}
@@ -551,6 +551,13 @@ def analyse(micro_docs, rounds, memory, e2e, brute_1mm, tight_py):
     if rdoc:
         for name, reps in iterations_by_name(rdoc).items():
             fig["refine_micro_" + name] = stats([t for t, _ in reps])
+    # ---- the nearest level (nearest_bench: one budget, the job's sweep)
+    ndoc = micro_docs.get("nearest_bench")
+    if ndoc:
+        for name, reps in iterations_by_name(ndoc).items():
+            last = reps[-1][1]
+            fig["nearest_" + name.split("/")[0]] = {"seconds": stats([t for t, _ in reps]),
+                                      **{k: last.get(k) for k in ("budgets", "evaluations", "swings")}}
 
     # ---- counting
     if rounds["count"]:
@@ -908,8 +915,16 @@ def report_md(info, res, rounds_n, reps, plot_files):
     for key, label in (("refine_micro_BM_RefineMinMassIpopt", "Ipopt (exact Hessian)"),
                        ("refine_micro_BM_RefineMinMassCobyla", "NLopt COBYLA")):
         if key in f:
-            row(f"Refinement, same problem, {label}", fmt_t(f[key]), "", "",
-                "reported (Ipopt: ~10 ms fixed overhead)" if "Ipopt" in label else "reported", None)
+            row(f"Refinement, same problem, {label}", fmt_t(f[key]), "", "", "reported", None)
+    for key, label, target, limit in (
+            ("nearest_BM_NearestOneBudget", "one 4 kg budget", "≤ 2 s", 2.0),
+            ("nearest_BM_NearestSweep10", "the job's 10-budget sweep", "≤ 20 s", 20.0)):
+        if key in f:
+            n = f[key]
+            row(f"Nearest under a mass budget, `problems/sys_h_nearest_socket.json`, {label} "
+                f"({n['evaluations']:.0f} simulated deviations, {n['swings']:.0f} swings)",
+                f"wall {fmt_t(n['seconds'])}", "", "", target,
+                n["seconds"]["median"] <= limit)
     e2e = res["end_to_end"]
     if e2e.get("available"):
         ph = "; ".join(f"{k} {fmt_t(v)}" for k, v in e2e["phases"].items() if v) or "none reported"
