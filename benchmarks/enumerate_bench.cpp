@@ -5,7 +5,6 @@
 //                                checked against count_solutions
 //   GridMethod                   tolerance grid over every variable (>= 1e9 points)
 #include <benchmark/benchmark.h>
-#include <tbb/task_arena.h>
 
 #include "limbmatch/search/count.hpp"
 #include "limbmatch/search/search.hpp"
@@ -35,10 +34,12 @@ double link_tuples(long A, long B, long L) {
 void CountKinematic1mm(benchmark::State& state) {
   SearchJob job = sys_h_job();
   job.options.position_step = 0.001;
-  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  // count_solutions runs in an arena of options.threads of its own: an
+  // arena around the call would not limit it.
+  job.options.threads = static_cast<int>(state.range(0));
   CountResult c;
   for (auto _ : state) {
-    arena.execute([&] { c = count_solutions(job.space, job.target, job.match, job.options); });
+    c = count_solutions(job.space, job.target, job.match, job.options);
     benchmark::DoNotOptimize(c.solutions);
   }
   state.counters["solutions"] = static_cast<double>(c.solutions);

@@ -8,9 +8,6 @@
 // checks against the numpy comparator and the brute-force count.
 #include <benchmark/benchmark.h>
 
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
-
 #include "limbmatch/search/count.hpp"
 #include "limbmatch/search/search.hpp"
 #include "limbmatch/io/search_json.hpp"
@@ -39,10 +36,12 @@ void BM_CountKinematic(benchmark::State& state) {
   SearchOptions o = job.options;
   o.method = SearchMethod::eliminate;
   o.position_step = static_cast<double>(state.range(0)) * 1e-6;
-  tbb::task_arena arena(static_cast<int>(state.range(1)));
+  // count_solutions runs in an arena of o.threads of its own: an arena
+  // around the call would not limit it.
+  o.threads = static_cast<int>(state.range(1));
   CountResult r;
   for (auto _ : state) {
-    arena.execute([&] { r = count_solutions(job.space, job.target, job.match, o); });
+    r = count_solutions(job.space, job.target, job.match, o);
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
   }
@@ -92,10 +91,10 @@ void BM_GridMethodKinematic(benchmark::State& state) {
   o.method = SearchMethod::grid;
   o.position_step = static_cast<double>(state.range(0)) * 1e-3;
   o.mass_step = static_cast<double>(state.range(1)) * 1e-3;
-  tbb::task_arena arena(static_cast<int>(state.range(2)));
+  o.threads = static_cast<int>(state.range(2));  // count_solutions' own arena
   CountResult r;
   for (auto _ : state) {
-    arena.execute([&] { r = count_solutions(job.space, job.target, job.match, o); });
+    r = count_solutions(job.space, job.target, job.match, o);
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
   }

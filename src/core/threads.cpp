@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <tbb/info.h>
+#include <tbb/task_arena.h>
 
 namespace limbmatch {
 
@@ -30,6 +31,15 @@ ThreadCount resolve_threads(int requested) {
     t.used = requested;
   }
   return t;
+}
+
+void run_with_threads(int threads, const std::function<void()>& work) {
+  if (tbb::this_task_arena::max_concurrency() == threads) {
+    work();
+    return;
+  }
+  tbb::task_arena arena(threads);
+  arena.execute(work);
 }
 
 }  // namespace limbmatch

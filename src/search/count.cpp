@@ -5,7 +5,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
-#include <tbb/task_arena.h>
 
 #include "limbmatch/core/threads.hpp"
 
@@ -74,17 +73,17 @@ CountResult count_solutions(const DesignSpace& space, const Coefficients& target
   // chunk at a time.
   const bool lean = options.method == SearchMethod::grid ||
                     match.level != MatchLevel::similar;
-  tbb::task_arena arena(resolve_threads(options.threads).used);
-  return arena.execute([&] {
+  CountResult out;
+  run_with_threads(resolve_threads(options.threads).used, [&] {
     const EnumerationPlan plan =
         plan_enumeration(space, target, match, options, !lean, nullptr, cancel);
     if (plan.cancelled) {
-      CountResult partial;
-      partial.cancelled = true;
-      return partial;
+      out.cancelled = true;
+      return;
     }
-    return count_solutions(plan, cancel);
+    out = count_solutions(plan, cancel);
   });
+  return out;
 }
 
 }  // namespace limbmatch

@@ -11,7 +11,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "limbmatch/core/threads.hpp"
 #include "limbmatch/search/count.hpp"
@@ -316,9 +315,8 @@ SearchSummary search(const DesignSpace& space, const Coefficients& target, const
   out.level = match.level;
   out.method = options.method;
   out.points = grid_points(space, match, options);
-  tbb::task_arena arena(resolve_threads(options.threads).used);
-  out.threads = arena.max_concurrency();
-  arena.execute([&] {
+  out.threads = resolve_threads(options.threads).used;
+  run_with_threads(out.threads, [&] {
     // Progress linear in work: the planning's share is its tuples' cost
     // against that of the pairs expected (search_work_model), the rest the
     // pairs visited once their number is known.

@@ -8,7 +8,6 @@
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
 
 #include "limbmatch/core/threads.hpp"
 #include "limbmatch/model/validate.hpp"
@@ -134,8 +133,7 @@ std::vector<Verification> verify_designs(const std::vector<Limb>& designs,
   tbb::enumerable_thread_specific<Worker> workers;
   std::size_t done = 0;  // designs judged (under progress_mutex)
   std::mutex progress_mutex;
-  tbb::task_arena arena(resolve_threads(options.threads).used);
-  arena.execute([&] {
+  run_with_threads(resolve_threads(options.threads).used, [&] {
     tbb::parallel_for(std::size_t{0}, designs.size(), [&](std::size_t i) {
       Worker& w = workers.local();
       std::vector<ScenarioComparison> comparisons;

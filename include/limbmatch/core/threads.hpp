@@ -4,6 +4,7 @@
 // workers than that anyway, and warns when asked to).
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace limbmatch {
@@ -20,5 +21,12 @@ struct ThreadCount {
 // Resolves a request: 0 (or less) = all cores; above the available cores,
 // clamped to them, with a note saying so.
 ThreadCount resolve_threads(int requested);
+
+// Runs `work` with `threads` worker threads (>= 1, resolved): in the calling
+// thread's arena when that has as many already (the usual case: all cores),
+// whose workers stay warm from one call to the next; otherwise in a task
+// arena of its own. A new arena per call cost ~0.2 ms of waking its worker,
+// more than a small count takes.
+void run_with_threads(int threads, const std::function<void()>& work);
 
 }  // namespace limbmatch
