@@ -4,8 +4,10 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include "brute_force.hpp"
+#include "limbmatch/core/threads.hpp"
 #include "limbmatch/search/count.hpp"
 #include "search/enumerate.hpp"
 #include "limbmatch/search/search.hpp"
@@ -16,6 +18,22 @@ namespace limbmatch {
 namespace {
 
 using test::load_search_job;
+
+// run_with_threads: the work sees the concurrency asked, whether it runs in
+// the caller's arena (as many threads there already) or in one of its own.
+TEST(Count, WorkRunsWithTheThreadsAsked) {
+  const int cores = available_threads();
+  const auto concurrency_in = [](int threads) {
+    int seen = 0;
+    run_with_threads(threads, [&] { seen = tbb::this_task_arena::max_concurrency(); });
+    return seen;
+  };
+  EXPECT_EQ(concurrency_in(1), 1);
+  EXPECT_EQ(concurrency_in(cores), cores);
+  // From inside a one-thread arena, all cores again.
+  tbb::task_arena one(1);
+  one.execute([&] { EXPECT_EQ(concurrency_in(cores), cores); });
+}
 
 TEST(Count, IntervalHitsMatchDirectLoop) {
   std::mt19937 rng(7);
