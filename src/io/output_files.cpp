@@ -120,16 +120,18 @@ void fsync_directory(const std::string& dir) {
   ::close(fd);
 }
 
-// zlib's CRC-32 (several bytes a step; Boost.CRC's byte-at-a-time table
-// was ~8 % of a small run's CPU), fed in pieces its uInt length can hold.
-uLong crc32_of(uLong crc, const char* p, std::size_t n) {
+// The CRC-32 of n more bytes after `crc` (0 before the first): zlib's
+// (several bytes a step; Boost.CRC's byte-at-a-time table was ~8 % of a
+// small run's CPU), fed in pieces its uInt length can hold.
+std::uint32_t crc32_of(std::uint32_t crc, const char* p, std::size_t n) {
+  uLong c = crc;
   while (n > 0) {
     const uInt piece = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
-    crc = crc32(crc, reinterpret_cast<const Bytef*>(p), piece);
+    c = crc32(c, reinterpret_cast<const Bytef*>(p), piece);
     p += piece;
     n -= piece;
   }
-  return crc;
+  return static_cast<std::uint32_t>(c);
 }
 
 // A file written through a buffer, counting its bytes and their CRC-32, and
@@ -156,7 +158,7 @@ class StagedFile : public std::streambuf {
     if (::close(fd) != 0 || !ok)
       throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
     entry.bytes = bytes_;
-    entry.crc32 = static_cast<std::uint32_t>(crc_);
+    entry.crc32 = crc_;
   }
 
  protected:
@@ -196,7 +198,7 @@ class StagedFile : public std::streambuf {
   int fd_ = -1;
   char buffer_[1 << 16];
   std::uint64_t bytes_ = 0, next_poll_ = std::uint64_t{1} << 20;
-  uLong crc_ = crc32(0L, Z_NULL, 0);
+  std::uint32_t crc_ = 0;
 };
 
 std::string crc_text(std::uint32_t crc) {
@@ -341,7 +343,7 @@ void replace_in_output_set(const std::string& dir, const std::string& name, cons
   std::optional<Json> manifest = read_manifest(dir);
   write_file_atomically((fs::path(dir) / name).string(), content);
   if (!manifest || !manifest->contains("files") || !(*manifest)["files"].is_array()) return;
-  const auto crc = static_cast<std::uint32_t>(crc32_of(crc32(0L, Z_NULL, 0), content.data(), content.size()));
+  const std::uint32_t crc = crc32_of(0, content.data(), content.size());
   const Json entry = {{"name", name}, {"bytes", content.size()}, {"crc32", crc_text(crc)}};
   Json& files = (*manifest)["files"];
   const auto it = std::find_if(files.begin(), files.end(),
@@ -368,14 +370,14 @@ std::vector<std::string> check_output_set(const std::string& dir, std::string* r
       problems.push_back(name + ": missing");
       continue;
     }
-    uLong crc = crc32(0L, Z_NULL, 0);
+    std::uint32_t crc = 0;
     std::uint64_t bytes = 0;
     char buffer[1 << 16];
     while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
       crc = crc32_of(crc, buffer, static_cast<std::size_t>(in.gcount()));
       bytes += static_cast<std::uint64_t>(in.gcount());
     }
-    if (bytes != f.value("bytes", std::uint64_t{0}) || crc_text(static_cast<std::uint32_t>(crc)) != f.value("crc32", std::string()))
+    if (bytes != f.value("bytes", std::uint64_t{0}) || crc_text(crc) != f.value("crc32", std::string()))
       problems.push_back(name + ": differs from the manifest (another run's file)");
   }
   return problems;

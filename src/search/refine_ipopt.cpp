@@ -166,9 +166,9 @@ void set_message(limbmatch_nlp_outcome& out, const std::string& text) {
 // One application for every solve of the process: its options' registration
 // and journalist are made once, not per solve (about 0.3 ms a solve:
 // problems/sys_h_kinematic.json's refine phase 19.1 -> 17.6 ms, the same
-// bits). The solves are serialised (the mutex below;
-// the loader serialises them too, for MUMPS's sake), and each sets every
-// option that differs between solves.
+// bits). The solves are serialised (the mutex below; the loader serialises
+// them too, for MUMPS's sake), and each sets every option that differs
+// between solves.
 Ipopt::IpoptApplication* application() {
   static Ipopt::SmartPtr<Ipopt::IpoptApplication> app = [] {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
